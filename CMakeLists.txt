@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(sage_harness VERSION 0.1.0 LANGUAGES C CXX)
+
+# SAGE reference implementation and its MuJoCo harness. Module targets and the direction of
+# their dependencies:
+#   sage_controllers  (Eigen)                      tracking control of differential-drive robots
+#   sage_mjcf         (Eigen, tinyxml2, json)      scenarios, layouts, MJCF scene builder
+#   sage_core         (LibTorch, sage_mjcf)        the model, diffusion, guidance, metrics, planners
+#   sage_harness      (MuJoCo, EGL, all above)     the closed loop, monitors, logs, recording
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+option(SAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SAGE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Torch REQUIRED)
+find_package(mujoco 2.2 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/BuildInfo.cmake)
+
+add_subdirectory(controllers)
+add_subdirectory(mjcf)
+add_subdirectory(sage_core)
+add_subdirectory(harness)
+add_subdirectory(experiments)
+
+if(SAGE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

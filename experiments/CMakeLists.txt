@@ -1,0 +1,1 @@
+# Command-line programs: run an episode or a plan file, generate data, train, plan, the tables.

@@ -1,0 +1,55 @@
+// What a planner sees at one planning instant (SPEC sections 2-4): robot states and goals,
+// 8-step entity histories at 0.4 s, roles and geometry. Built by the harness observer and by the
+// dataset windows alike, so that a planner cannot tell a simulated scene from a recorded one.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "mjcf/layout.h"
+#include "mjcf/roles.h"
+#include "mjcf/safety_profile.h"
+
+namespace sage {
+
+inline constexpr int kObsSteps = 8;    // T_obs
+inline constexpr int kPredSteps = 12;  // T_pred
+inline constexpr double kStepDt = 0.4; // seconds per step
+
+// Index kObsSteps - 1 is t = 0 (now); index 0 is t = -7. Invalid steps (the agent was not yet
+// observed) hold a copy of the earliest valid position, so a consumer that ignores the mask still
+// sees a standing agent rather than garbage.
+using History = std::array<Eigen::Vector2d, kObsSteps>;
+using HistoryMask = std::array<bool, kObsSteps>;
+
+struct EntityObservation {
+  int id = 0;
+  Role role = Role::kPha;
+  Eigen::Vector2d geometry = Eigen::Vector2d(0.5, 0.5);  // (length, width); zero = point agent
+  History history;
+  HistoryMask valid{};
+
+  const Eigen::Vector2d& position() const { return history.back(); }
+};
+
+struct RobotObservation {
+  int id = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // p^0
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // from the last two observed positions
+  double heading = 0.0;                                // theta^0 (SPEC section 3)
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  Eigen::Vector2d geometry = Eigen::Vector2d(0.6, 0.5);
+  History history;
+  HistoryMask valid{};
+};
+
+struct Observation {
+  double time = 0.0;  // scenario time of t = 0 (s)
+  SafetyProfile profile;
+  std::vector<RobotObservation> robots;
+  std::vector<EntityObservation> entities;
+  std::vector<Obstacle> obstacles;  // static walls; SAGE ignores them, Social Force uses them
+};
+
+}  // namespace sage
