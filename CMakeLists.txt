@@ -29,6 +29,7 @@ find_package(Torch REQUIRED)
 find_package(mujoco 2.2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(PNG REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/BuildInfo.cmake)

@@ -1,1 +1,25 @@
-# Command-line programs: run an episode or a plan file, generate data, train, plan, the tables.
+# Command-line programs: every experiments/<name>_main.cc becomes the program `sage_<name>`
+# (run an episode or a plan file, generate data, train, plan, the tables, the embodied runs).
+# Google Benchmark programs: experiments/bench/<name>_bench.cc becomes `sage_<name>_bench`.
+file(GLOB program_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_main.cc)
+foreach(source ${program_sources})
+  get_filename_component(stem ${source} NAME_WE)
+  string(REGEX REPLACE "_main$" "" name ${stem})
+  add_executable(sage_${name} ${source})
+  target_link_libraries(sage_${name} PRIVATE sage_harness sage_core CLI11::CLI11
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(sage_${name} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_precompile_headers(sage_${name} REUSE_FROM sage_torch_pch)
+endforeach()
+
+if(SAGE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+  foreach(source ${bench_sources})
+    get_filename_component(stem ${source} NAME_WE)
+    add_executable(sage_${stem} ${source})
+    target_link_libraries(sage_${stem} PRIVATE sage_harness sage_core benchmark::benchmark)
+    target_compile_definitions(sage_${stem} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_precompile_headers(sage_${stem} REUSE_FROM sage_torch_pch)
+  endforeach()
+endif()

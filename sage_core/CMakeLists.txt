@@ -1,9 +1,34 @@
-# SAGE in LibTorch: data, scene graph, HGT encoder, joint diffusion, guidance, metrics, planners.
-# Never depends on MuJoCo.
-add_library(sage_core
-  plan.cc
-)
-target_include_directories(sage_core PUBLIC ${PROJECT_SOURCE_DIR} ${SAGE_BUILD_INFO_DIR})
-target_link_libraries(sage_core PUBLIC sage_mjcf torch Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_options(sage_core PUBLIC ${TORCH_CXX_FLAGS})
-add_dependencies(sage_core sage_build_info_header)
+# SAGE in LibTorch: data, simulation, scene graph, HGT encoder, joint diffusion, guidance,
+# metrics and planners. Never depends on MuJoCo. One component library per folder, and the
+# module target `sage_core` that bundles them.
+add_library(sage_core_base plan.cc runtime.cc hash.cc)
+target_include_directories(sage_core_base PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${SAGE_BUILD_INFO_DIR})
+target_link_libraries(sage_core_base PUBLIC sage_mjcf torch Eigen3::Eigen PRIVATE OpenSSL::Crypto)
+target_compile_options(sage_core_base PUBLIC ${TORCH_CXX_FLAGS})
+add_dependencies(sage_core_base sage_build_info_header)
+
+# <torch/torch.h> costs about 25 s per translation unit on two cores: compile it once as a
+# precompiled header and reuse it in every component (and the tests that use Torch).
+add_library(sage_torch_pch OBJECT pch.cc)
+target_link_libraries(sage_torch_pch PUBLIC sage_core_base)
+target_precompile_headers(sage_torch_pch PRIVATE <torch/torch.h>)
+
+# sage_core_component(<folder> [deps...]): a library of sage_core/<folder>/*.cc.
+function(sage_core_component folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  add_library(sage_core_${folder} ${sources})
+  target_link_libraries(sage_core_${folder} PUBLIC sage_core_base ${ARGN}
+                        PRIVATE nlohmann_json::nlohmann_json)
+  target_precompile_headers(sage_core_${folder} REUSE_FROM sage_torch_pch)
+endfunction()
+
+sage_core_component(data)
+sage_core_component(sim)
+sage_core_component(guidance)
+sage_core_component(metrics sage_core_guidance)
+sage_core_component(model sage_core_data sage_core_guidance)
+sage_core_component(planners sage_core_model sage_core_sim sage_core_metrics)
+
+add_library(sage_core INTERFACE)
+target_link_libraries(sage_core INTERFACE sage_core_base sage_core_data sage_core_sim
+                      sage_core_guidance sage_core_metrics sage_core_model sage_core_planners)

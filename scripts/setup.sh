@@ -11,7 +11,7 @@ packages=(
   libtorch-dev libopenblas0-pthread
   libeigen3-dev libtinyxml2-dev nlohmann-json3-dev libcli11-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libpng-dev
-  libgtest-dev libbenchmark-dev
+  libssl-dev libgtest-dev libbenchmark-dev
   ffmpeg gnuplot-nox
 )
 

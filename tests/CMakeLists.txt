@@ -1,21 +1,30 @@
-# One GoogleTest executable per module, from tests/<module>/*_test.cc. Tests that run the
+# One GoogleTest executable per suite, from tests/<suite>/*_test.cc. Tests that run the
 # command-line programs find them under SAGE_BINARY_DIR and fixtures under SAGE_SOURCE_DIR.
-function(sage_add_test_suite module)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc)
+function(sage_add_test_suite suite)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/*_test.cc)
   if(NOT sources)
     return()
   endif()
-  add_executable(${module}_tests ${sources})
-  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest_main)
-  target_compile_definitions(${module}_tests PRIVATE
+  add_executable(${suite}_tests ${sources})
+  target_link_libraries(${suite}_tests PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${suite}_tests PRIVATE
     SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SAGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${module}_tests
+  if(TARGET sage_torch_pch AND NOT suite STREQUAL "controllers" AND NOT suite STREQUAL "mjcf")
+    target_precompile_headers(${suite}_tests REUSE_FROM sage_torch_pch)
+  endif()
+  gtest_discover_tests(${suite}_tests
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT 600)
+    PROPERTIES TIMEOUT 600 LABELS ${suite})
 endfunction()
 
 sage_add_test_suite(controllers sage_controllers)
-sage_add_test_suite(mjcf sage_mjcf)
-sage_add_test_suite(sage_core sage_core)
+sage_add_test_suite(mjcf sage_mjcf mujoco::mujoco)
+sage_add_test_suite(data sage_core_data)
+sage_add_test_suite(sim sage_core_sim)
+sage_add_test_suite(guidance sage_core_guidance sage_core_metrics)
+sage_add_test_suite(model sage_core_model)
+sage_add_test_suite(planners sage_core)
 sage_add_test_suite(harness sage_harness)
+sage_add_test_suite(recording sage_harness)
+sage_add_test_suite(experiments sage_harness)
