@@ -9,7 +9,8 @@ function(sage_add_test_suite suite)
   target_link_libraries(${suite}_tests PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${suite}_tests PRIVATE
     SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SAGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(TARGET sage_torch_pch AND NOT suite STREQUAL "controllers" AND NOT suite STREQUAL "mjcf")
+  if(TARGET sage_torch_pch AND NOT suite STREQUAL "controllers" AND NOT suite STREQUAL "mjcf" AND
+     NOT suite STREQUAL "recording")
     target_precompile_headers(${suite}_tests REUSE_FROM sage_torch_pch)
   endif()
   gtest_discover_tests(${suite}_tests
@@ -25,5 +26,5 @@ sage_add_test_suite(sim sage_core_sim sage_core_planners sage_controllers)
 sage_add_test_suite(guidance sage_core_guidance sage_core_metrics)
 sage_add_test_suite(model sage_core_model)
 sage_add_test_suite(harness sage_harness)
-sage_add_test_suite(recording sage_harness)
+sage_add_test_suite(recording sage_harness_recording sage_mjcf)
 sage_add_test_suite(experiments sage_harness)
