@@ -2,13 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace sage {
+namespace {
 
-double WrapAngle(double angle) { return std::atan2(std::sin(angle), std::cos(angle)); }
+constexpr double kPi = 3.14159265358979323846;
 
-VelocityKinematics ComputeVelocityKinematics(const std::vector<Eigen::Vector2d>& velocities,
-                                             double theta0, double dt) {
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("ComputeVelocityKinematics: " + what);
+}
+
+}  // namespace
+
+double WrapAngle(double angle) {
+  const double wrapped = std::atan2(std::sin(angle), std::cos(angle));
+  // atan2 returns -pi for angles just below -pi (and for -0.0 / -1); the
+  // contract is (-pi, pi].
+  return wrapped <= -kPi ? wrapped + 2.0 * kPi : wrapped;
+}
+
+VelocityKinematics ComputeVelocityKinematics(
+    const std::vector<Eigen::Vector2d>& velocities, double theta0, double dt) {
+  Require(std::isfinite(dt) && dt > 0.0, "dt must be positive and finite");
+  Require(std::isfinite(theta0), "theta0 is not finite");
   VelocityKinematics k;
   const size_t n = velocities.size();
   k.heading.resize(n);
@@ -18,18 +36,25 @@ VelocityKinematics ComputeVelocityKinematics(const std::vector<Eigen::Vector2d>&
   double previous = theta0;
   for (size_t t = 0; t < n; ++t) {
     const Eigen::Vector2d& v = velocities[t];
-    const double theta = std::atan2(v.y(), v.x() + kHeadingEpsilon);
+    if (!v.allFinite()) {
+      std::ostringstream what;
+      what << "velocities[" << t << "] is not finite";
+      Require(false, what.str());
+    }
+    const double theta = WrapAngle(std::atan2(v.y(), v.x() + kHeadingEpsilon));
     k.heading[t] = theta;
     k.speed[t] = v.norm();
     k.lateral[t] = -v.x() * std::sin(previous) + v.y() * std::cos(previous);
+    // omega^1 = 0 by the paper's convention: theta^0 is an estimate from
+    // observed positions and is not charged to the plan.
     k.yaw_rate[t] = t == 0 ? 0.0 : WrapAngle(theta - previous) / dt;
     previous = theta;
   }
   return k;
 }
 
-KinematicViolationCounts CountKinematicViolations(const VelocityKinematics& k,
-                                                  const KinematicLimits& limits) {
+KinematicViolationCounts CountKinematicViolations(
+    const VelocityKinematics& k, const KinematicLimits& limits) {
   KinematicViolationCounts c;
   c.steps = static_cast<int>(k.speed.size());
   for (size_t t = 0; t < k.speed.size(); ++t) {
