@@ -1,5 +1,8 @@
 # Tracking control of differential-drive robots: plain C++ and Eigen, neither MuJoCo nor Torch.
 add_library(sage_controllers
+  diff_drive.cc
+  diff_drive_tracker.cc
+  reference_trajectory.cc
   velocity_kinematics.cc
 )
 target_include_directories(sage_controllers PUBLIC ${PROJECT_SOURCE_DIR})
