@@ -41,9 +41,9 @@ struct ReferenceOptions {
 struct ReferenceSample {
   Pose2 pose;
   // Feedforward speed: the planned velocity's component along the reference
-  // heading (m/s). It equals |v^t| where the heading points along the segment,
-  // and drops (to zero, then negative) while the heading swings through a sharp
-  // turn or a reversal.
+  // heading (m/s). It equals |v^t| where the heading points along the segment
+  // and falls towards zero while the heading swings through a sharp turn or a
+  // reversal (with kSegmentEnd timing, whose heading lags, it can go negative).
   double v_ref = 0.0;
   double omega_ref = 0.0;  // rate of the reference heading (rad/s)
 };
