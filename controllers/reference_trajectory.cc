@@ -46,10 +46,12 @@ ReferenceTrajectory::ReferenceTrajectory(
       Require(false, what.str());
     }
     knots_.push_back(knots_.back() + dt * v);
-    double heading = headings_.back();  // held while the direction is noise
+    // Held while the direction is noise. SPEC's atan2(v_y, v_x + eps) only
+    // guards v = 0, which the hold rule already excludes, so the exact
+    // direction is used.
+    double heading = headings_.back();
     if (v.norm() >= options.heading_min_speed && v.norm() > 0.0) {
-      heading += WrapAngle(std::atan2(v.y(), v.x() + kHeadingEpsilon) -
-                           headings_.back());
+      heading += WrapAngle(std::atan2(v.y(), v.x()) - headings_.back());
     }
     headings_.push_back(heading);
     heading_times_.push_back(t_start +
