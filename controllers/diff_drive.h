@@ -5,14 +5,14 @@
 
 namespace sage {
 
-// Physical parameters of the base; none has a default so that the values always
-// come from the robot model actually simulated (mjcf RobotModelSpec) and are
-// never duplicated here.
+// Physical parameters of the base. The zero defaults mean "unset" and are
+// rejected by ValidateDiffDriveParams (and so by DiffDriveTracker): the values
+// must come from the robot model actually simulated (the harness reads them
+// from the MuJoCo model), never from constants duplicated here.
 struct DiffDriveParams {
-  double wheel_radius;  // r (m)
-  double track_width;   // b, distance between the wheel contact points (m)
-  double
-      wheel_max_speed;  // |wheel angular speed| limit at the actuator (rad/s)
+  double wheel_radius = 0.0;     // r (m)
+  double track_width = 0.0;      // b, between the wheel contact points (m)
+  double wheel_max_speed = 0.0;  // |wheel speed| limit of the actuator (rad/s)
 };
 
 // Throws std::invalid_argument naming the field unless every field is positive

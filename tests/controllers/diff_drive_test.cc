@@ -36,6 +36,8 @@ TEST(DiffDriveTest, BodyFromWheelsInvertsWheelsFromBody) {
 
 TEST(DiffDriveTest, RejectsNonPositiveOrNonFiniteParameters) {
   EXPECT_NO_THROW(ValidateDiffDriveParams(kRobot));
+  EXPECT_THROW(ValidateDiffDriveParams(DiffDriveParams{}),
+               std::invalid_argument);
   DiffDriveParams p = kRobot;
   p.wheel_radius = 0.0;
   EXPECT_THROW(ValidateDiffDriveParams(p), std::invalid_argument);
