@@ -55,13 +55,25 @@ struct RobotSpec {
   std::optional<TimedTrajectory> expert;  // ground-truth future of generated episodes
 };
 
-// Physical parameters of the differential-drive robot model (mjcf/robot.xml documents them).
+// Physical parameters of the differential-drive robot model built by mjcf/scene_builder.h (the
+// committed mjcf/robot.xml is this model with the defaults). The footprint is the robot role's
+// 0.6 x 0.5 m (SPEC section 2): the chassis is 0.6 m long and the wheels' outer faces are
+// track_width + wheel_width apart, which must not exceed 0.5 m.
 struct RobotModelSpec {
-  double wheel_radius = 0.10;   // m
-  double track_width = 0.44;    // distance between the wheel contact points (m)
-  double chassis_mass = 18.0;   // kg; wheels and casters add about 2 kg
-  double wheel_max_speed = 32.0;  // rad/s at the actuator (v = 3.2 m/s)
-  double wheel_max_torque = 12.0; // N m, the actuator force limit
+  double wheel_radius = 0.10;      // m
+  double track_width = 0.44;       // distance between the wheel contact points (m)
+  double chassis_mass = 18.0;      // kg; wheels and casters add about 2 kg
+  double wheel_max_speed = 32.0;   // rad/s at the actuator (v = 3.2 m/s)
+  double wheel_max_torque = 12.0;  // N m, the actuator force limit
+  double wheel_width = 0.06;       // tyre width (m)
+  double wheel_mass = 0.8;         // kg each
+  double wheel_friction = 1.0;     // sliding friction coefficient of the tyres (rubber on floor)
+  double wheel_kv = 20.0;          // velocity-servo gain of the wheel motors (N m s / rad)
+  double wheel_armature = 0.03;    // reflected rotor inertia of the geared motors (kg m^2)
+  double chassis_height = 0.20;    // m
+  double ground_clearance = 0.05;  // floor to the chassis underside (m)
+  double caster_radius = 0.05;     // passive ball casters, front and back (m)
+  double caster_mass = 0.2;        // kg each
 };
 
 struct Scenario {
