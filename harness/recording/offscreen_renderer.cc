@@ -1,0 +1,150 @@
+#include "harness/recording/offscreen_renderer.h"
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "harness/recording/recording_error.h"
+
+namespace sage {
+namespace {
+
+// Checked before any MuJoCo rendering call, since MuJoCo reports its own errors by exiting.
+const mjModel* CheckedModel(const EglContext& gl, const mjModel* model,
+                            const RenderSettings& settings) {
+  if (model == nullptr) throw RecordingError("recording: no model to render");
+  if (settings.width <= 0 || settings.height <= 0) {
+    throw RecordingError("recording: frame size " + std::to_string(settings.width) + "x" +
+                         std::to_string(settings.height) + " is not positive");
+  }
+  const int offwidth = model->vis.global.offwidth;
+  const int offheight = model->vis.global.offheight;
+  if (offwidth < settings.width || offheight < settings.height) {
+    throw RecordingError("recording: the model's offscreen buffer is " + std::to_string(offwidth) +
+                         "x" + std::to_string(offheight) + " but a " +
+                         std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                         " frame was requested: set <visual><global offwidth=\"" +
+                         std::to_string(settings.width) + "\" offheight=\"" +
+                         std::to_string(settings.height) + "\"/> (or larger) in the MJCF");
+  }
+  if (settings.max_overlay_geoms < 0) {
+    throw RecordingError("recording: max_overlay_geoms is negative");
+  }
+  gl.MakeCurrent();
+  return model;
+}
+
+int FontScale(const RenderSettings& settings) {
+  if (settings.font_scale != 0) return settings.font_scale;
+  return settings.height >= 720 ? mjFONTSCALE_150 : mjFONTSCALE_100;
+}
+
+}  // namespace
+
+OffscreenRenderer::SceneOwner::SceneOwner(const mjModel* model, int maxgeom) {
+  mjv_defaultScene(&scene);
+  mjv_makeScene(model, &scene, maxgeom);
+}
+
+OffscreenRenderer::SceneOwner::~SceneOwner() { mjv_freeScene(&scene); }
+
+OffscreenRenderer::ContextOwner::ContextOwner(const mjModel* model, int font_scale,
+                                              int multisamples) {
+  mjr_defaultContext(&context);
+  if (multisamples < 0) {
+    mjr_makeContext(model, &context, font_scale);
+    return;
+  }
+  // mjr_makeContext reads the sample count from the model: hand it a shallow copy of the
+  // model struct (sharing every array, only read during the call) with the count replaced.
+  mjModel adjusted = *model;
+  adjusted.vis.quality.offsamples = multisamples;
+  mjr_makeContext(&adjusted, &context, font_scale);
+}
+
+OffscreenRenderer::ContextOwner::~ContextOwner() { mjr_freeContext(&context); }
+
+OffscreenRenderer::OffscreenRenderer(const EglContext& gl, const mjModel* model,
+                                     const RenderSettings& settings)
+    : gl_(&gl),
+      model_(CheckedModel(gl, model, settings)),
+      settings_(settings),
+      snapshot_(mj_makeData(model)),
+      // Room for the model's geoms and the decor MuJoCo adds itself, then the overlays.
+      scene_(model, 2 * model->ngeom + 200 + settings.max_overlay_geoms),
+      context_(model, FontScale(settings), settings.multisamples) {
+  if (snapshot_ == nullptr) throw RecordingError("recording: mj_makeData failed");
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_.context);
+  if (context_.context.offFBO == 0 || context_.context.currentBuffer != mjFB_OFFSCREEN) {
+    throw RecordingError("recording: MuJoCo made no offscreen framebuffer (OpenGL context: " +
+                         gl.Description() + ")");
+  }
+  if (context_.context.offWidth < settings.width || context_.context.offHeight < settings.height) {
+    throw RecordingError("recording: the offscreen framebuffer is " +
+                         std::to_string(context_.context.offWidth) + "x" +
+                         std::to_string(context_.context.offHeight) + ", smaller than the frame");
+  }
+  mjv_defaultOption(&option_);
+  mjv_defaultPerturb(&perturb_);
+  scene_.scene.flags[mjRND_SHADOW] = settings.shadows ? 1 : 0;
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  // The members free OpenGL objects after this body: the context must be current for that.
+  try {
+    gl_->MakeCurrent();
+  } catch (const RecordingError&) {
+    // Nothing else can be done in a destructor; the objects die with the context.
+  }
+}
+
+OverlayGeomCount OffscreenRenderer::Render(const mjData* data, const mjvCamera& camera,
+                                           const OverlayFrame& frame,
+                                           const OverlaySwitches& switches,
+                                           const OverlayStyle& style) {
+  gl_->MakeCurrent();
+  // mjv_updateScene takes a mutable mjData (it may use its stack as scratch memory): give it a
+  // copy so that recording can never change the simulation.
+  mj_copyData(snapshot_.get(), model_, data);
+  mjvCamera view = camera;
+  mjvScene& scene = scene_.scene;
+  mjv_updateScene(model_, snapshot_.get(), &option_, &perturb_, &view, mjCAT_ALL, &scene);
+  const OverlayGeomCount count = AppendOverlayGeoms(frame, switches, style, &scene);
+
+  mjrContext& context = context_.context;
+  mjr_setBuffer(mjFB_OFFSCREEN, &context);
+  const mjrRect viewport = {0, 0, settings_.width, settings_.height};
+  mjr_render(viewport, &scene, &context);
+  if (switches.text) {
+    char time_text[32];
+    std::snprintf(time_text, sizeof(time_text), "%.2f s", frame.time);
+    std::string titles = "time";
+    std::string values = time_text;
+    if (!frame.planner.empty()) {
+      titles += "\nplanner";
+      values += "\n" + frame.planner;
+    }
+    for (const auto& [title, value] : frame.text) {
+      titles += "\n" + title;
+      values += "\n" + value;
+    }
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, titles.c_str(), values.c_str(), &context);
+  }
+  mjr_finish();
+  return count;
+}
+
+void OffscreenRenderer::ReadPixels(std::vector<unsigned char>* rgb) {
+  gl_->MakeCurrent();
+  const size_t row = 3 * static_cast<size_t>(settings_.width);
+  const size_t rows = static_cast<size_t>(settings_.height);
+  bottom_up_.resize(row * rows);
+  rgb->resize(row * rows);
+  const mjrRect viewport = {0, 0, settings_.width, settings_.height};
+  mjr_readPixels(bottom_up_.data(), nullptr, viewport, &context_.context);
+  for (size_t r = 0; r < rows; ++r) {
+    std::memcpy(rgb->data() + r * row, bottom_up_.data() + (rows - 1 - r) * row, row);
+  }
+}
+
+}  // namespace sage

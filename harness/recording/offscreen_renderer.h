@@ -1,0 +1,76 @@
+// Renders a MuJoCo model's state with overlays into an offscreen framebuffer of a headless EGL
+// context and reads the pixels back: RAII owners of mjvScene, mjrContext and a state snapshot.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <vector>
+
+#include "harness/recording/egl_context.h"
+#include "harness/recording/overlay_frame.h"
+#include "harness/recording/overlay_geoms.h"
+
+namespace sage {
+
+struct RenderSettings {
+  int width = 640;
+  int height = 480;
+  int max_overlay_geoms = 20000;  // scene room beyond the model's own geoms
+  bool shadows = true;
+  // Offscreen multisampling (anti-aliasing); -1 keeps the model's <visual><quality
+  // offsamples=../> (MuJoCo's default 4). Costs about 3x in software rendering.
+  int multisamples = -1;
+  int font_scale = 0;  // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
+};
+
+class OffscreenRenderer {
+ public:
+  // `gl` and `model` must outlive the renderer. Throws RecordingError when the model's
+  // offscreen buffer (<visual><global offwidth=.. offheight=../>) is smaller than the frame.
+  OffscreenRenderer(const EglContext& gl, const mjModel* model, const RenderSettings& settings);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Draws `data`'s state seen from `camera`, then the overlays, then the text; returns when the
+  // GPU is done. `data` is only read: the scene is built from a private copy of it.
+  OverlayGeomCount Render(const mjData* data, const mjvCamera& camera, const OverlayFrame& frame,
+                          const OverlaySwitches& switches, const OverlayStyle& style);
+
+  // The last rendered frame as rgb24, top row first (OpenGL reads bottom row first).
+  void ReadPixels(std::vector<unsigned char>* rgb);
+
+  int width() const { return settings_.width; }
+  int height() const { return settings_.height; }
+  const mjModel* model() const { return model_; }
+  // The scene of the last Render (its OpenGL cameras say where the view was).
+  const mjvScene& scene() const { return scene_.scene; }
+
+ private:
+  struct SceneOwner {
+    SceneOwner(const mjModel* model, int maxgeom);
+    ~SceneOwner();
+    mjvScene scene;
+  };
+  struct ContextOwner {
+    ContextOwner(const mjModel* model, int font_scale, int multisamples);
+    ~ContextOwner();  // needs the GL context current: see ~OffscreenRenderer
+    mjrContext context;
+  };
+  struct DataDeleter {
+    void operator()(mjData* data) const { mj_deleteData(data); }
+  };
+
+  const EglContext* gl_;
+  const mjModel* model_;
+  RenderSettings settings_;
+  std::unique_ptr<mjData, DataDeleter> snapshot_;
+  SceneOwner scene_;
+  ContextOwner context_;
+  mjvOption option_;
+  mjvPerturb perturb_;
+  std::vector<unsigned char> bottom_up_;
+};
+
+}  // namespace sage
