@@ -1,0 +1,170 @@
+#include "harness/recording/episode_recorder.h"
+
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include "harness/recording/png_io.h"
+#include "harness/recording/recording_error.h"
+
+namespace sage {
+namespace {
+
+// Slack on simulated time, far below any physics step, so that a frame due at 0.3 s is taken
+// by the step whose accumulated time reads 0.29999999999.
+constexpr double kTimeTolerance = 1e-6;
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+const RecorderOptions& Validated(const RecorderOptions& options) {
+  const auto fail = [](const std::string& what) {
+    return RecordingError("recording: options: " + what);
+  };
+  if (options.width <= 0 || options.height <= 0) {
+    throw fail("width and height must be positive, got " + std::to_string(options.width) + "x" +
+               std::to_string(options.height));
+  }
+  if (!(options.fps > 0.0) || !std::isfinite(options.fps)) throw fail("fps must be positive");
+  if (!(options.duration >= 0.0) || !std::isfinite(options.duration)) {
+    throw fail("duration must be finite and not negative");
+  }
+  if (options.png_every < 1) throw fail("png_every must be at least 1");
+  if (options.max_overlay_geoms < 0) throw fail("max_overlay_geoms must not be negative");
+  if (!options.mp4_path.empty()) {
+    if (options.width % 2 != 0 || options.height % 2 != 0) {
+      throw fail("an MP4 (H.264, yuv420p) needs an even width and height, got " +
+                 std::to_string(options.width) + "x" + std::to_string(options.height));
+    }
+    if (FindProgram(options.ffmpeg).empty()) {
+      throw fail("mp4_path is set but the program \"" + options.ffmpeg +
+                 "\" was not found (install ffmpeg, or leave mp4_path empty)");
+    }
+  }
+  if (!options.png_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.png_dir, error);
+    if (error) throw fail(options.png_dir + ": cannot create the PNG folder: " + error.message());
+  }
+  return options;
+}
+
+}  // namespace
+
+EpisodeRecorder::EpisodeRecorder(const RecorderOptions& options)
+    : options_(Validated(options)), gl_(options.egl) {
+  mjv_defaultCamera(&camera_);
+}
+
+EpisodeRecorder::~EpisodeRecorder() = default;
+
+int EpisodeRecorder::SlotsDueBy(double sim_time) const {
+  if (!std::isfinite(sim_time) || sim_time < -kTimeTolerance) return 0;
+  const double reached = std::floor((sim_time + kTimeTolerance) * options_.fps) + 1.0;
+  double slots = reached;
+  if (options_.duration > 0.0) {
+    slots = std::min(slots, std::ceil(options_.duration * options_.fps - kTimeTolerance));
+  }
+  return static_cast<int>(std::min(slots, static_cast<double>(INT_MAX)));
+}
+
+bool EpisodeRecorder::Due(double sim_time) const {
+  return !finished_ && SlotsDueBy(sim_time) > next_slot_;
+}
+
+int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
+                             const OverlayFrame& overlay) {
+  if (finished_) throw RecordingError("recording: Capture after Finish");
+  if (model == nullptr || data == nullptr) throw RecordingError("recording: no model or data");
+  const int slots = SlotsDueBy(data->time);
+  if (slots <= next_slot_) return 0;
+
+  if (renderer_ == nullptr) {
+    RenderSettings settings;
+    settings.width = options_.width;
+    settings.height = options_.height;
+    settings.max_overlay_geoms = options_.max_overlay_geoms;
+    settings.shadows = options_.shadows;
+    settings.multisamples = options_.multisamples;
+    if (options_.camera.mode == CameraSpec::Mode::kOverview) {
+      arena_ = options_.camera.arena ? *options_.camera.arena : ArenaBoundsFromWalls(model);
+    } else {
+      followed_body_ = FollowedBodyId(model, options_.camera);
+    }
+    renderer_ = std::make_unique<OffscreenRenderer>(gl_, model, settings);
+  } else if (renderer_->model() != model) {
+    throw RecordingError("recording: Capture got a different model than the episode's first");
+  }
+
+  camera_ = options_.camera.mode == CameraSpec::Mode::kOverview
+                ? OverviewCamera(arena_, options_.camera.margin, model->vis.global.fovy,
+                                 static_cast<double>(options_.width) / options_.height)
+                : FollowCamera(model, data, followed_body_, options_.camera);
+
+  Clock::time_point start = Clock::now();
+  const OverlayGeomCount count =
+      renderer_->Render(data, camera_, overlay, options_.overlays, options_.style);
+  stats_.render_seconds += SecondsSince(start);
+  stats_.dropped_overlay_geoms += count.dropped;
+  ++stats_.renders;
+
+  start = Clock::now();
+  renderer_->ReadPixels(&rgb_);
+  stats_.readback_seconds += SecondsSince(start);
+
+  const int first = next_slot_;
+  const int count_slots = slots - next_slot_;
+  if (!options_.mp4_path.empty()) {
+    start = Clock::now();
+    if (video_ == nullptr) {
+      VideoSettings video;
+      video.width = options_.width;
+      video.height = options_.height;
+      video.fps = options_.fps;
+      video.ffmpeg = options_.ffmpeg;
+      video.crf = options_.crf;
+      video_ = std::make_unique<FfmpegVideoWriter>(options_.mp4_path, video);
+    }
+    for (int i = 0; i < count_slots; ++i) video_->WriteFrame(rgb_.data());
+    stats_.encode_seconds += SecondsSince(start);
+  }
+  if (!options_.png_dir.empty()) {
+    start = Clock::now();
+    WritePngs(first, count_slots);
+    stats_.png_seconds += SecondsSince(start);
+  }
+  next_slot_ = slots;
+  stats_.frames += count_slots;
+  return count_slots;
+}
+
+void EpisodeRecorder::WritePngs(int first_slot, int count) {
+  for (int slot = first_slot; slot < first_slot + count; ++slot) {
+    if (slot % options_.png_every != 0) continue;
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.png", slot);
+    WritePng((std::filesystem::path(options_.png_dir) / name).string(), options_.width,
+             options_.height, rgb_.data());
+    ++stats_.png_files;
+  }
+}
+
+RecordingStats EpisodeRecorder::Finish() {
+  if (finished_) return stats_;
+  finished_ = true;
+  if (video_ != nullptr) {
+    const Clock::time_point start = Clock::now();
+    video_->Finish();
+    stats_.encode_seconds += SecondsSince(start);
+    video_.reset();
+  }
+  return stats_;
+}
+
+}  // namespace sage

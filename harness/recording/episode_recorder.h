@@ -1,0 +1,93 @@
+// Records an episode headlessly: frames at t = i / fps of simulated time (decoupled from the
+// physics rate), rendered with overlays, to an H.264 MP4 and/or PNG files, with timing stats.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "harness/recording/camera.h"
+#include "harness/recording/egl_context.h"
+#include "harness/recording/ffmpeg_video_writer.h"
+#include "harness/recording/offscreen_renderer.h"
+#include "harness/recording/overlay_frame.h"
+
+namespace sage {
+
+struct RecorderOptions {
+  int width = 640;  // even when an MP4 is written
+  int height = 480;
+  double fps = 10.0;
+  // Frames at t >= duration are never due, so an episode of duration D gives round(D * fps)
+  // frames; 0 means no end.
+  double duration = 0.0;
+  CameraSpec camera;
+  OverlaySwitches overlays;
+  OverlayStyle style;
+  bool shadows = true;
+  int multisamples = -1;  // -1: the model's offsamples (see RenderSettings)
+  int max_overlay_geoms = 20000;
+  std::string mp4_path;  // empty: no video
+  std::string png_dir;   // empty: no PNG files; created when missing
+  int png_every = 1;     // a PNG for every n-th frame (frame_000000.png, frame_000005.png, ...)
+  std::string ffmpeg = "ffmpeg";
+  int crf = 20;
+  EglOptions egl;
+};
+
+struct RecordingStats {
+  int frames = 0;   // video frame slots filled (duration x fps)
+  int renders = 0;  // frames actually rendered: fewer when the physics is slower than fps
+  int png_files = 0;
+  long long dropped_overlay_geoms = 0;  // overlays that did not fit the scene (all frames)
+  double render_seconds = 0.0;          // scene update, overlays, mjr_render, text, glFinish
+  double readback_seconds = 0.0;        // mjr_readPixels and the row flip
+  double encode_seconds = 0.0;          // streaming to ffmpeg and waiting for it in Finish
+  double png_seconds = 0.0;             // PNG compression and file writing
+};
+
+// Usage, once per episode, before each physics step:
+//   if (recorder.Due(d->time)) recorder.Capture(m, d, overlay);
+// then recorder.Finish(). Only reads mjData.
+class EpisodeRecorder {
+ public:
+  // Validates the options and makes the EGL context (so a missing EGL or ffmpeg fails before
+  // the episode starts); throws RecordingError.
+  explicit EpisodeRecorder(const RecorderOptions& options);
+  ~EpisodeRecorder();
+  EpisodeRecorder(const EpisodeRecorder&) = delete;
+  EpisodeRecorder& operator=(const EpisodeRecorder&) = delete;
+
+  // True when the next frame's time i / fps has been reached at sim_time.
+  bool Due(double sim_time) const;
+  // Renders data's state (at data->time) once and fills every frame slot due by then; returns
+  // how many (0 when none is due). The model must be the same for the whole episode.
+  int Capture(const mjModel* model, const mjData* data, const OverlayFrame& overlay);
+  // Closes the video (the MP4 appears only now) and returns the stats; no Capture after it.
+  RecordingStats Finish();
+
+  const RecordingStats& stats() const { return stats_; }
+  const EglContext& gl() const { return gl_; }
+  // The camera of the last Capture.
+  const mjvCamera& last_camera() const { return camera_; }
+
+ private:
+  int SlotsDueBy(double sim_time) const;
+  void WritePngs(int first_slot, int count);
+
+  RecorderOptions options_;
+  EglContext gl_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
+  std::unique_ptr<FfmpegVideoWriter> video_;
+  ArenaBounds arena_;
+  int followed_body_ = -1;
+  int next_slot_ = 0;
+  bool finished_ = false;
+  mjvCamera camera_;
+  std::vector<unsigned char> rgb_;
+  RecordingStats stats_;
+};
+
+}  // namespace sage
