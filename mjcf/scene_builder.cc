@@ -338,7 +338,17 @@ double EntityHeight(Role role) {
 EntityPose EntityInitialPose(const EntitySpec& entity) {
   EntityPose pose;
   Eigen::Vector2d heading = Eigen::Vector2d::Zero();
-  if (entity.trajectory && !entity.trajectory->points.empty()) {
+  // The harness simulates an entity that has a behaviour (its default motion mode) and replays
+  // the others, so the behaviour's start wins when an entity has both.
+  if (entity.behaviour) {
+    pose.position = entity.behaviour->start;
+    for (const Eigen::Vector2d& w : entity.behaviour->waypoints) {
+      if ((w - pose.position).norm() > 1e-6) {
+        heading = w - pose.position;
+        break;
+      }
+    }
+  } else if (entity.trajectory && !entity.trajectory->points.empty()) {
     const TimedTrajectory& t = *entity.trajectory;
     pose.position = t.PositionAt(0.0);
     heading = t.VelocityAt(0.0);
@@ -351,14 +361,6 @@ EntityPose EntityInitialPose(const EntitySpec& entity) {
     }
     for (size_t i = now + 1; i-- > 0 && heading.norm() == 0.0;) {
       if ((t.points[i] - pose.position).norm() > 1e-9) heading = pose.position - t.points[i];
-    }
-  } else if (entity.behaviour) {
-    pose.position = entity.behaviour->start;
-    for (const Eigen::Vector2d& w : entity.behaviour->waypoints) {
-      if ((w - pose.position).norm() > 1e-6) {
-        heading = w - pose.position;
-        break;
-      }
     }
   }
   if (heading.norm() > 0.0) pose.yaw = std::atan2(heading.y(), heading.x());

@@ -28,8 +28,9 @@ void WriteSceneMjcf(const Scenario& scenario, const std::string& path,
 // One robot ("robot0" at the origin) on a floor: the model of mjcf/robot.xml, for MuJoCo's viewer.
 std::string BuildRobotMjcf(const RobotModelSpec& spec, const SceneBuildOptions& options = {});
 
-// Where an entity stands at t = 0 (its initial mocap pose): the trajectory when it has one,
-// else the behaviour's start; facing its initial direction of motion (0 when it has none).
+// Where an entity stands at t = 0 (its initial mocap pose): the behaviour's start when it has a
+// behaviour (the harness then simulates it), else its trajectory at t = 0; facing its initial
+// direction of motion (yaw 0 when it never moves).
 struct EntityPose {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double yaw = 0.0;

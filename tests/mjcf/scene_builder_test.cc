@@ -259,6 +259,27 @@ TEST(SceneBuilderTest, MocapBodiesStartWhereTheEntitiesAreAtTimeZero) {
   EXPECT_NEAR(m->geom_rgba[4 * car + 1], rgba[1], 1e-4);
 }
 
+TEST(EntityInitialPoseTest, BehaviourStartWinsAndStandingEntitiesFaceTheirWay) {
+  EntitySpec both;
+  both.behaviour = SocialForceBehaviour{{1.0, 2.0}, {{1.0, 2.0}, {1.0, 5.0}}, 0.0, 0.0, false};
+  both.trajectory = TimedTrajectory{0.0, 0.4, {{-4.0, -4.0}, {-5.0, -4.0}}};
+  EntityPose pose = EntityInitialPose(both);
+  EXPECT_EQ(pose.position, Eigen::Vector2d(1.0, 2.0));
+  EXPECT_NEAR(pose.yaw, M_PI / 2, 1e-12);  // the first waypoint away from the start
+
+  EntitySpec finished;  // its recording ended before t = 0: stands at the end, facing -y
+  finished.trajectory = TimedTrajectory{-10.0, 0.4, {{0.0, 0.0}, {0.0, -1.0}, {0.0, -1.0}}};
+  pose = EntityInitialPose(finished);
+  EXPECT_EQ(pose.position, Eigen::Vector2d(0.0, -1.0));
+  EXPECT_NEAR(pose.yaw, -M_PI / 2, 1e-12);
+
+  EntitySpec still;
+  still.trajectory = TimedTrajectory{0.0, 0.4, {{3.0, 3.0}}};
+  pose = EntityInitialPose(still);
+  EXPECT_EQ(pose.position, Eigen::Vector2d(3.0, 3.0));
+  EXPECT_EQ(pose.yaw, 0.0);
+}
+
 TEST(SceneBuilderTest, OverviewCameraSeesTheWholeArena) {
   for (const LayoutType type : AllLayouts()) {
     SCOPED_TRACE(std::string(LayoutName(type)));
