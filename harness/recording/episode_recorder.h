@@ -20,7 +20,7 @@ struct RecorderOptions {
   int width = 640;  // even when an MP4 is written
   int height = 480;
   double fps = 10.0;
-  // Frames at t >= duration are never due, so an episode of duration D gives round(D * fps)
+  // Frames at t >= duration are never due, so an episode of duration D gives ceil(D * fps)
   // frames; 0 means no end.
   double duration = 0.0;
   CameraSpec camera;
@@ -48,9 +48,11 @@ struct RecordingStats {
   double png_seconds = 0.0;             // PNG compression and file writing
 };
 
-// Usage, once per episode, before each physics step:
+// Usage, once per episode: ask before each physics step and once more on the final state,
 //   if (recorder.Due(d->time)) recorder.Capture(m, d, overlay);
-// then recorder.Finish(). Only reads mjData.
+// then recorder.Finish(). A frame slot i / fps is filled by the first state at or after it, so
+// with RecorderOptions::duration = D the video has ceil(D * fps) frames (the final state fills
+// the last slots when the physics step is coarser than 1 / fps). Only reads mjData.
 class EpisodeRecorder {
  public:
   // Validates the options and makes the EGL context (so a missing EGL or ffmpeg fails before
