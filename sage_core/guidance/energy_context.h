@@ -1,0 +1,20 @@
+// Builds the EnergyContext of one observation (robots then entities, in Observation order), so
+// that the sampler, the planners and the metrics agree on radii, sigmas and the initial heading.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "sage_core/guidance/energy.h"
+#include "sage_core/observation.h"
+
+namespace sage {
+
+// `rows` identical rows (one per sample) of `obs`: p0, theta0 (RobotObservation::heading), goals,
+// circumscribed radii of each agent's (length, width) geometry (0 for point agents), the
+// (sigma_lon, sigma_lat) of each entity's role, every agent real (masks true), profile = the
+// observation's, dt = kStepDt. Tensors are CPU, of `dtype`. Throws std::invalid_argument on a
+// non-finite position, goal, heading or geometry.
+EnergyContext EnergyContextFor(const Observation& obs, int64_t rows,
+                               torch::ScalarType dtype = torch::kFloat32);
+
+}  // namespace sage
