@@ -26,6 +26,12 @@ struct GuidanceResult {
 // robots in agents [0, R) and entities in [R, R + E) as laid out by `context`. The gradient is
 // taken with respect to s_hat (normalised units) through autograd; the speed cap is applied in
 // m/s. Does not modify s_hat.
+// Details: the gradient is of sum_rows J on a detached copy, under a local AutoGradMode(true), so
+// callers may (and the sampler does) hold a NoGradGuard; do not call under c10::InferenceMode.
+// Clip_grad and Clip_step scale each robot's [T, 2] block to the bound (norms in s_hat units);
+// Pi_vel scales each robot step whose speed exceeds speed_cap_factor * profile.v_max.
+// Entity agents and padding robots (robot_mask false) are copied into the result, bit for bit.
+// enabled == false returns s_hat itself and J(S_hat) evaluated without gradient.
 GuidanceResult GuidedCorrection(const torch::Tensor& s_hat, double velocity_scale,
                                 const EnergyContext& context, const GuidanceConfig& config);
 
