@@ -50,7 +50,7 @@
         <geom name="floor" class="static" type="plane" size="5 5 0.5" material="floor_mat" friction="1 0.005 0.0001"/>
         <body name="robot0" pos="0 0 0.1" quat="1 0 0 0">
             <freejoint name="robot0_root"/>
-            <camera name="robot0_chase" mode="trackcom" pos="-3.2 0 2.2" xyaxes="0 -1 0 2.2 0 3.2"/>
+            <camera name="robot0_chase" mode="trackcom" pos="-1.8 0 3" xyaxes="0 -1 0 3 0 2.6"/>
             <geom name="robot0_chassis" class="robot" type="box" size="0.3 0.18 0.1" pos="0 0 0.05" mass="18" material="chassis_mat" friction="0.3 0.005 0.0001"/>
             <geom name="robot0_marker" class="visual" type="cylinder" size="0.12 0.004" pos="0 0 0.154" rgba="0.1 0.8 0.95 1"/>
             <geom name="robot0_caster_front" class="robot" type="sphere" size="0.05" pos="0.23 0 -0.05" mass="0.2" condim="1" priority="1" friction="0 0 0" material="caster_mat"/>

@@ -177,11 +177,13 @@ void AddRobot(XMLElement* worldbody, XMLElement* actuator, const RobotModelSpec&
                                    {"pos", Vec({position.x(), position.y(), spec.wheel_radius})},
                                    {"quat", YawQuat(yaw)}});
   Set(Add(body, "freejoint"), {{"name", RobotRootJointName(i)}});
-  // trackcom: follows the robot's centre of mass, keeps its initial orientation (behind it).
+  // trackcom: follows the robot's centre of mass with its initial orientation. Steep (1.8 m
+  // behind, 3 m up, aimed 0.8 m ahead of the robot) so that a 1 m wall behind a robot that
+  // starts next to it does not block the view.
   Set(Add(body, "camera"), {{"name", RobotChaseCameraName(i)},
                             {"mode", "trackcom"},
-                            {"pos", "-3.2 0 2.2"},
-                            {"xyaxes", "0 -1 0 2.2 0 3.2"}});
+                            {"pos", "-1.8 0 3"},
+                            {"xyaxes", "0 -1 0 3 0 2.6"}});
   const Eigen::Vector3d& h = g.chassis_half_size;
   Set(Add(body, "geom"), {{"name", RobotChassisGeomName(i)},
                           {"class", "robot"},
