@@ -94,7 +94,7 @@ TEST_P(ExampleScenarioTest, RobotPathsConflict) {
   EXPECT_LT(closest, 2.0 * RobotRadius()) << "no two straight start-goal paths come close";
 }
 
-TEST_P(ExampleScenarioTest, NothingStandsOnAStartOrParksOnAGoal) {
+TEST_P(ExampleScenarioTest, NothingStandsOnAStartOrAnotherEntityOrParksOnAGoal) {
   const Scenario s = LoadScenario(ExamplePath(GetParam()));
   const Layout layout = MakeLayout(s.layout);
   for (size_t k = 0; k < s.entities.size(); ++k) {
@@ -104,6 +104,12 @@ TEST_P(ExampleScenarioTest, NothingStandsOnAStartOrParksOnAGoal) {
     const Eigen::Vector2d at_start = EntityInitialPose(e).position;
     for (const RobotSpec& r : s.robots) {
       EXPECT_GT((at_start - r.start).norm(), clear) << r.name << " start";
+    }
+    // No entity starts inside another's footprint (half widths: the narrowest extent).
+    for (size_t other = 0; other < k; ++other) {
+      const EntitySpec& o = s.entities[other];
+      const double apart = 0.5 * (EntityGeometry(e).y() + EntityGeometry(o).y());
+      EXPECT_GT((at_start - EntityInitialPose(o).position).norm(), apart) << o.name;
     }
     if (!e.trajectory) continue;
     // A replayed entity holds its last point for the rest of the episode.
