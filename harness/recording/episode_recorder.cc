@@ -92,6 +92,7 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
     settings.max_overlay_geoms = options_.max_overlay_geoms;
     settings.shadows = options_.shadows;
     settings.multisamples = options_.multisamples;
+    settings.shadow_size = options_.shadow_size;
     if (options_.camera.mode == CameraSpec::Mode::kOverview) {
       arena_ = options_.camera.arena ? *options_.camera.arena : ArenaBoundsFromWalls(model);
     } else {

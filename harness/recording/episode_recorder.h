@@ -27,7 +27,8 @@ struct RecorderOptions {
   OverlaySwitches overlays;
   OverlayStyle style;
   bool shadows = true;
-  int multisamples = -1;  // -1: the model's offsamples (see RenderSettings)
+  int multisamples = RenderSettings::kAuto;  // see RenderSettings
+  int shadow_size = RenderSettings::kAuto;
   int max_overlay_geoms = 20000;
   std::string mp4_path;  // empty: no video
   std::string png_dir;   // empty: no PNG files; created when missing

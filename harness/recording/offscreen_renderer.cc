@@ -1,5 +1,6 @@
 #include "harness/recording/offscreen_renderer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -34,6 +35,18 @@ const mjModel* CheckedModel(const EglContext& gl, const mjModel* model,
   return model;
 }
 
+int Resolve(int setting, int model_value, bool software, int software_value) {
+  if (setting == RenderSettings::kModelValue) return model_value;
+  if (setting == RenderSettings::kAuto) return software ? software_value : model_value;
+  if (setting < 0) {
+    throw RecordingError(
+        "recording: multisamples and shadow_size must be kAuto, kModelValue "
+        "or not negative, got " +
+        std::to_string(setting));
+  }
+  return setting;
+}
+
 int FontScale(const RenderSettings& settings) {
   if (settings.font_scale != 0) return settings.font_scale;
   return settings.height >= 720 ? mjFONTSCALE_150 : mjFONTSCALE_100;
@@ -49,16 +62,13 @@ OffscreenRenderer::SceneOwner::SceneOwner(const mjModel* model, int maxgeom) {
 OffscreenRenderer::SceneOwner::~SceneOwner() { mjv_freeScene(&scene); }
 
 OffscreenRenderer::ContextOwner::ContextOwner(const mjModel* model, int font_scale,
-                                              int multisamples) {
+                                              int multisamples, int shadow_size) {
   mjr_defaultContext(&context);
-  if (multisamples < 0) {
-    mjr_makeContext(model, &context, font_scale);
-    return;
-  }
-  // mjr_makeContext reads the sample count from the model: hand it a shallow copy of the
-  // model struct (sharing every array, only read during the call) with the count replaced.
+  // mjr_makeContext reads these from the model: hand it a shallow copy of the model struct
+  // (sharing every array, which the call only reads) with the two numbers replaced.
   mjModel adjusted = *model;
   adjusted.vis.quality.offsamples = multisamples;
+  adjusted.vis.quality.shadowsize = shadow_size;
   mjr_makeContext(&adjusted, &context, font_scale);
 }
 
@@ -72,7 +82,11 @@ OffscreenRenderer::OffscreenRenderer(const EglContext& gl, const mjModel* model,
       snapshot_(mj_makeData(model)),
       // Room for the model's geoms and the decor MuJoCo adds itself, then the overlays.
       scene_(model, 2 * model->ngeom + 200 + settings.max_overlay_geoms),
-      context_(model, FontScale(settings), settings.multisamples) {
+      context_(
+          model, FontScale(settings),
+          Resolve(settings.multisamples, model->vis.quality.offsamples, gl.IsSoftware(), 0),
+          Resolve(settings.shadow_size, model->vis.quality.shadowsize, gl.IsSoftware(),
+                  std::min(model->vis.quality.shadowsize, RenderSettings::kSoftwareShadowSize))) {
   if (snapshot_ == nullptr) throw RecordingError("recording: mj_makeData failed");
   mjr_setBuffer(mjFB_OFFSCREEN, &context_.context);
   if (context_.context.offFBO == 0 || context_.context.currentBuffer != mjFB_OFFSCREEN) {

@@ -14,14 +14,21 @@
 namespace sage {
 
 struct RenderSettings {
+  // For multisamples and shadow_size: the model's value (<visual><quality offsamples=..
+  // shadowsize=../>), or the model's on hardware OpenGL and a cheaper one on software OpenGL,
+  // where 4x multisampling triples the cost of a frame with overlays and a 4096^2 shadow map
+  // doubles that of a bare one.
+  static constexpr int kModelValue = -1;
+  static constexpr int kAuto = -2;
+  static constexpr int kSoftwareShadowSize = 1024;
+
   int width = 640;
   int height = 480;
   int max_overlay_geoms = 20000;  // scene room beyond the model's own geoms
   bool shadows = true;
-  // Offscreen multisampling (anti-aliasing); -1 keeps the model's <visual><quality
-  // offsamples=../> (MuJoCo's default 4). Costs about 3x in software rendering.
-  int multisamples = -1;
-  int font_scale = 0;  // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
+  int multisamples = kAuto;  // offscreen anti-aliasing samples; kAuto: 0 on software OpenGL
+  int shadow_size = kAuto;   // shadow map texels per side; kAuto: at most 1024 on software
+  int font_scale = 0;        // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
 };
 
 class OffscreenRenderer {
@@ -42,6 +49,9 @@ class OffscreenRenderer {
   void ReadPixels(std::vector<unsigned char>* rgb);
 
   int width() const { return settings_.width; }
+  // What the OpenGL context was made with, kAuto and kModelValue resolved.
+  int multisamples() const { return context_.context.offSamples; }
+  int shadow_size() const { return context_.context.shadowSize; }
   int height() const { return settings_.height; }
   const mjModel* model() const { return model_; }
   // The scene of the last Render (its OpenGL cameras say where the view was).
@@ -54,7 +64,7 @@ class OffscreenRenderer {
     mjvScene scene;
   };
   struct ContextOwner {
-    ContextOwner(const mjModel* model, int font_scale, int multisamples);
+    ContextOwner(const mjModel* model, int font_scale, int multisamples, int shadow_size);
     ~ContextOwner();  // needs the GL context current: see ~OffscreenRenderer
     mjrContext context;
   };

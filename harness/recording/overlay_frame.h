@@ -86,7 +86,7 @@ struct OverlayStyle {
   Rgba goal_rgba = {1.0f, 0.80f, 0.0f, 1.0f};
   double goal_radius = 0.25;
   float ellipse_alpha = 0.3f;
-  int ellipse_steps = 8;  // strips per side that fill the half-ellipse
+  int ellipse_steps = 6;  // strips per side that fill the half-ellipse
   double ellipse_edge_width = 0.012;
   Rgba contact_rgba = {1.0f, 0.0f, 0.0f, 0.85f};
   Rgba breach_rgba = {1.0f, 0.55f, 0.0f, 0.75f};

@@ -62,12 +62,14 @@ class OffscreenRendererTest : public ::testing::Test {
   testing_util::DataPtr data_;
 };
 
-// With MuJoCo's defaults (shadows, 4x multisampling): the frame has content, and the robots'
-// chassis colour is where the pinhole model puts them; the floor between them is not that colour.
+// With the model's full quality (shadows, 4x multisampling): the frame has content, and the
+// robots' chassis colour is where the pinhole model puts them; the floor is not that colour.
 TEST_F(OffscreenRendererTest, RobotsAppearWhereTheOverviewProjectsThem) {
   RenderSettings settings;
   settings.width = kWidth;
   settings.height = kHeight;
+  settings.multisamples = RenderSettings::kModelValue;
+  settings.shadow_size = RenderSettings::kModelValue;
   OffscreenRenderer renderer(gl_, model_.get(), settings);
   const std::vector<unsigned char> rgb = Draw(renderer, OverlayFrame{});
   ASSERT_EQ(rgb.size(), 3u * kWidth * kHeight);
@@ -86,6 +88,34 @@ TEST_F(OffscreenRendererTest, RobotsAppearWhereTheOverviewProjectsThem) {
   // The view is top-down: the pixel of (-3, 1) is left of and above that of (2.5, -2).
   EXPECT_LT(Pixel({-3, 1, 0}).x(), Pixel({2.5, -2, 0}).x());
   EXPECT_LT(Pixel({-3, 1, 0}).y(), Pixel({2.5, -2, 0}).y());
+}
+
+// The fixture asks for 4 samples and a 2048 shadow map.
+TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRenderer) {
+  RenderSettings settings = Fast();
+  settings.multisamples = RenderSettings::kModelValue;
+  settings.shadow_size = RenderSettings::kModelValue;
+  {
+    OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_EQ(renderer.multisamples(), 4);
+    EXPECT_EQ(renderer.shadow_size(), 2048);
+  }
+  settings.multisamples = 0;  // drivers may round other counts up (Mesa makes 2 into 4)
+  settings.shadow_size = 512;
+  {
+    OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_EQ(renderer.multisamples(), 0);
+    EXPECT_EQ(renderer.shadow_size(), 512);
+  }
+  settings.multisamples = RenderSettings::kAuto;
+  settings.shadow_size = RenderSettings::kAuto;
+  {
+    OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_EQ(renderer.multisamples(), gl_.IsSoftware() ? 0 : 4);
+    EXPECT_EQ(renderer.shadow_size(), gl_.IsSoftware() ? 1024 : 2048);
+  }
+  settings.multisamples = -5;
+  EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
 }
 
 TEST_F(OffscreenRendererTest, SceneCameraIsTheOneOfTheTestsPinholeModel) {
