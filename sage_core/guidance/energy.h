@@ -35,9 +35,8 @@ struct EnergyContext {
   torch::Tensor robot_mask;     // [N, R]     bool
   torch::Tensor entity_p0;      // [N, E, 2]
   torch::Tensor entity_radius;  // [N, E]
-  torch::Tensor
-      entity_sigma;  // [N, E, 2] (sigma_lon, sigma_lat) of the entity's role
-  torch::Tensor entity_mask;  // [N, E]     bool
+  torch::Tensor entity_sigma;   // [N, E, 2] (sigma_lon, sigma_lat) of its role
+  torch::Tensor entity_mask;    // [N, E]     bool
   // Optional [N, E, T] bool: false drops every pair term of that entity at that
   // step (recorded futures with gaps, as the metrics use them). Undefined =
   // every step of a real entity counts.
@@ -70,9 +69,7 @@ struct EnergyTerms {
 // exactly 0 and receive exactly zero gradient. A disabled term (use_* = false)
 // is not computed and reads 0 in EnergyTerms. Throws std::invalid_argument on
 // inconsistent shapes.
-EnergyTerms ComputeEnergy(const EnergyContext& context,
-                          const torch::Tensor& robot_vel,
-                          const torch::Tensor& entity_vel,
-                          const EnergyWeights& weights);
+EnergyTerms ComputeEnergy(const EnergyContext& context, const torch::Tensor& robot_vel,
+                          const torch::Tensor& entity_vel, const EnergyWeights& weights);
 
 }  // namespace sage
