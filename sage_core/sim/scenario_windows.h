@@ -1,0 +1,29 @@
+// Training/evaluation windows (sage::SceneWindow) cut from a scenario with recorded entity
+// trajectories and robot expert trajectories: the generated episodes seen as a dataset.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mjcf/scenario.h"
+#include "sage_core/data/window.h"
+
+namespace sage {
+
+struct ScenarioWindowOptions {
+  int max_entities = 50;  // nearest to any robot at t = 0 are kept
+  int stride = 1;         // steps between consecutive t0
+  Eigen::Vector2d robot_geometry = Eigen::Vector2d(0.6, 0.5);  // (length, width), SPEC 2
+};
+
+// One window for every t0 (on the 0.4 s grid from scenario time 0) with kObsSteps observed and
+// kPredSteps future steps covered by every robot's expert trajectory. Robots: history, p^0,
+// velocity from the last two observed positions, heading theta^0 by SPEC section 3, the
+// assigned goal (RobotSpec::goal, not the future endpoint). Entities: those with a recorded
+// trajectory that covers t0, nearest first, with masked histories and futures. Robot and entity
+// ids are their indices in the scenario. Throws ScenarioError when a robot has no expert
+// trajectory or a trajectory's step is not kStepDt.
+std::vector<SceneWindow> ScenarioWindows(const Scenario& scenario,
+                                         const ScenarioWindowOptions& options = {});
+
+}  // namespace sage
