@@ -1,0 +1,51 @@
+#include "sage_core/planners/constant_velocity.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace sage {
+
+ConstantVelocityPlanner::ConstantVelocityPlanner(ConstantVelocityOptions options)
+    : options_(options) {}
+
+std::string ConstantVelocityPlanner::Name() const {
+  return options_.mode == ConstantVelocityOptions::Mode::kExtrapolate ? "constant_velocity"
+                                                                      : "constant_velocity_goal";
+}
+
+PlanSet ConstantVelocityPlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
+  const auto start = std::chrono::steady_clock::now();
+  JointSample sample;
+  sample.reserve(observation.robots.size());
+  const double v_max = observation.profile.v_max;
+  for (const RobotObservation& robot : observation.robots) {
+    VelocitySequence v;
+    if (options_.mode == ConstantVelocityOptions::Mode::kExtrapolate) {
+      v.fill(robot.velocity);
+    } else {
+      // Constant speed along the line to the goal; the step that would pass the goal is
+      // shortened to land on it, and the robot stands still afterwards.
+      const double speed = std::min(std::max(robot.velocity.norm(), options_.cruise_speed), v_max);
+      const Eigen::Vector2d to_goal = robot.goal - robot.position;
+      double remaining = to_goal.norm();
+      const Eigen::Vector2d direction =
+          remaining > 1e-12 ? Eigen::Vector2d(to_goal / remaining) : Eigen::Vector2d::Zero();
+      for (int t = 0; t < kPredSteps; ++t) {
+        const double step = std::min(speed * kStepDt, remaining);
+        remaining -= step;
+        v[t] = (step / kStepDt) * direction;
+      }
+    }
+    sample.push_back(v);
+  }
+  PlanSet plans;
+  plans.robot_samples.push_back(sample);
+  plans.chosen_sample = 0;
+  plans.chosen = sample;
+  plans.choice = "single deterministic plan";
+  plans.timing.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return plans;
+}
+
+}  // namespace sage

@@ -1,0 +1,132 @@
+#include "sage_core/planners/social_force_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace sage {
+namespace {
+
+// Radius an agent occupies in the force model; point data (zero geometry) gets its role's
+// default footprint, since a pedestrian recorded as a point still has a body.
+double ForceRadius(Role role, const Eigen::Vector2d& geometry) {
+  if (geometry.x() > 0.0 && geometry.y() > 0.0)
+    return CircumscribedRadius(geometry.x(), geometry.y());
+  const RoleTraits& traits = TraitsOf(role);
+  return CircumscribedRadius(traits.length, traits.width);
+}
+
+// Constant velocity from the last two valid history positions (zero with fewer than two).
+Eigen::Vector2d HistoryVelocity(const History& history, const HistoryMask& valid) {
+  int last = -1;
+  int previous = -1;
+  for (int i = kObsSteps - 1; i >= 0; --i) {
+    if (!valid[i]) continue;
+    if (last < 0) {
+      last = i;
+    } else {
+      previous = i;
+      break;
+    }
+  }
+  if (last < 0 || previous < 0) return Eigen::Vector2d::Zero();
+  return (history[last] - history[previous]) / (kStepDt * (last - previous));
+}
+
+}  // namespace
+
+SocialForceParams SocialForcePlannerOptions::DefaultForces() {
+  SocialForceParams p;
+  p.role[RoleId(Role::kRobot)].max_interaction = 1e9;
+  return p;
+}
+
+SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : options_(options) {
+  const double ratio = kStepDt / options_.internal_dt;
+  if (!(options_.internal_dt > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9) {
+    throw std::invalid_argument("SocialForcePlanner: internal_dt must divide 0.4 s");
+  }
+}
+
+PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
+  const auto start = std::chrono::steady_clock::now();
+  SocialForceParams params = options_.forces;
+  const double v_max = observation.profile.v_max;
+  SocialForceRoleParams& robot_params = params.role[RoleId(Role::kRobot)];
+  robot_params.max_speed = std::min(robot_params.max_speed, v_max);
+  const SocialForceModel model(params);
+
+  const size_t num_robots = observation.robots.size();
+  std::vector<SocialForceAgent> agents;
+  agents.reserve(num_robots + observation.entities.size());
+  for (const RobotObservation& robot : observation.robots) {
+    SocialForceAgent a;
+    a.position = robot.position;
+    a.velocity = robot.velocity;
+    a.goal = robot.goal;
+    a.radius = ForceRadius(Role::kRobot, robot.geometry);
+    a.desired_speed = std::min(std::max(robot.velocity.norm(), options_.cruise_speed), v_max);
+    a.role = Role::kRobot;
+    a.reactive = true;
+    a.stop_at_goal = true;
+    agents.push_back(a);
+  }
+  std::vector<Eigen::Vector2d> entity_velocity;
+  for (const EntityObservation& entity : observation.entities) {
+    SocialForceAgent a;
+    a.position = entity.position();
+    a.velocity = HistoryVelocity(entity.history, entity.valid);
+    a.goal = a.position;
+    a.radius = ForceRadius(entity.role, entity.geometry);
+    a.desired_speed = a.velocity.norm();
+    a.role = entity.role;
+    a.reactive = false;
+    agents.push_back(a);
+  }
+  static const std::vector<Obstacle> kNoObstacles;
+  const std::vector<Obstacle>& obstacles =
+      options_.use_obstacles ? observation.obstacles : kNoObstacles;
+
+  const int substeps = static_cast<int>(std::lround(kStepDt / options_.internal_dt));
+  const double dt = options_.internal_dt;
+  const double tau = params.role[RoleId(Role::kRobot)].relaxation_time;
+  const double c = std::cos(options_.pass_right_bias), s = std::sin(options_.pass_right_bias);
+  std::vector<Eigen::Vector2d> acceleration;
+  JointSample sample(num_robots);
+  std::vector<Eigen::Vector2d> before(num_robots);
+  for (int t = 0; t < kPredSteps; ++t) {
+    for (size_t r = 0; r < num_robots; ++r) before[r] = agents[r].position;
+    for (int k = 0; k < substeps; ++k) {
+      model.Accelerations(agents, obstacles, acceleration);
+      // Robots: semi-implicit Euler with the interaction part rotated, speeds capped.
+      for (size_t r = 0; r < num_robots; ++r) {
+        SocialForceAgent& a = agents[r];
+        const Eigen::Vector2d drive = (DesiredVelocity(a, params) - a.velocity) / tau;
+        const Eigen::Vector2d f = acceleration[r] - drive;
+        a.velocity += dt * (drive + Eigen::Vector2d(c * f.x() - s * f.y(), s * f.x() + c * f.y()));
+        const double cap = model.SpeedCap(a);
+        const double speed = a.velocity.norm();
+        if (speed > cap) a.velocity *= cap / speed;
+        a.position += dt * a.velocity;
+      }
+      for (size_t e = num_robots; e < agents.size(); ++e) {
+        agents[e].position += dt * agents[e].velocity;
+      }
+    }
+    for (size_t r = 0; r < num_robots; ++r) {
+      sample[r][t] = (agents[r].position - before[r]) / kStepDt;
+    }
+  }
+
+  PlanSet plans;
+  plans.robot_samples.push_back(sample);
+  plans.chosen_sample = 0;
+  plans.chosen = sample;
+  plans.choice = "single deterministic plan";
+  plans.timing.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return plans;
+}
+
+}  // namespace sage
