@@ -14,9 +14,12 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# Every translation unit, executables included, is compiled -fPIC (not -fPIE) so that one Torch
+# precompiled header serves the libraries, the programs and the tests: GCC rejects a header
+# precompiled with other PIC/PIE settings and silently recompiles <torch/torch.h> instead.
+add_compile_options(-fPIC)
 
 option(SAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SAGE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
