@@ -93,6 +93,7 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
     settings.shadows = options_.shadows;
     settings.multisamples = options_.multisamples;
     settings.shadow_size = options_.shadow_size;
+    settings.reflections = options_.reflections;
     if (options_.camera.mode == CameraSpec::Mode::kOverview) {
       arena_ = options_.camera.arena ? *options_.camera.arena : ArenaBoundsFromWalls(model);
     } else {

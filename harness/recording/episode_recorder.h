@@ -29,6 +29,7 @@ struct RecorderOptions {
   bool shadows = true;
   int multisamples = RenderSettings::kAuto;  // see RenderSettings
   int shadow_size = RenderSettings::kAuto;
+  int reflections = RenderSettings::kAuto;
   int max_overlay_geoms = 20000;
   std::string mp4_path;  // empty: no video
   std::string png_dir;   // empty: no PNG files; created when missing

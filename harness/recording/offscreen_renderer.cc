@@ -28,6 +28,14 @@ const mjModel* CheckedModel(const EglContext& gl, const mjModel* model,
                          std::to_string(settings.width) + "\" offheight=\"" +
                          std::to_string(settings.height) + "\"/> (or larger) in the MJCF");
   }
+  for (const int setting : {settings.multisamples, settings.shadow_size, settings.reflections}) {
+    if (setting < 0 && setting != RenderSettings::kAuto && setting != RenderSettings::kModelValue) {
+      throw RecordingError(
+          "recording: multisamples, shadow_size and reflections must be kAuto, kModelValue or "
+          "not negative, got " +
+          std::to_string(setting));
+    }
+  }
   if (settings.max_overlay_geoms < 0) {
     throw RecordingError("recording: max_overlay_geoms is negative");
   }
@@ -38,13 +46,7 @@ const mjModel* CheckedModel(const EglContext& gl, const mjModel* model,
 int Resolve(int setting, int model_value, bool software, int software_value) {
   if (setting == RenderSettings::kModelValue) return model_value;
   if (setting == RenderSettings::kAuto) return software ? software_value : model_value;
-  if (setting < 0) {
-    throw RecordingError(
-        "recording: multisamples and shadow_size must be kAuto, kModelValue "
-        "or not negative, got " +
-        std::to_string(setting));
-  }
-  return setting;
+  return setting;  // CheckedModel refused every other negative value
 }
 
 int FontScale(const RenderSettings& settings) {
@@ -101,6 +103,8 @@ OffscreenRenderer::OffscreenRenderer(const EglContext& gl, const mjModel* model,
   mjv_defaultOption(&option_);
   mjv_defaultPerturb(&perturb_);
   scene_.scene.flags[mjRND_SHADOW] = settings.shadows ? 1 : 0;
+  scene_.scene.flags[mjRND_REFLECTION] =
+      Resolve(settings.reflections, 1, gl.IsSoftware(), 0) != 0 ? 1 : 0;
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

@@ -28,7 +28,10 @@ struct RenderSettings {
   bool shadows = true;
   int multisamples = kAuto;  // offscreen anti-aliasing samples; kAuto: 0 on software OpenGL
   int shadow_size = kAuto;   // shadow map texels per side; kAuto: at most 1024 on software
-  int font_scale = 0;        // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
+  // Floor reflections (materials with reflectance) draw every geom twice: 1 or kModelValue
+  // draws them, 0 does not, kAuto draws them on hardware OpenGL only.
+  int reflections = kAuto;
+  int font_scale = 0;  // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
 };
 
 class OffscreenRenderer {
@@ -52,6 +55,7 @@ class OffscreenRenderer {
   // What the OpenGL context was made with, kAuto and kModelValue resolved.
   int multisamples() const { return context_.context.offSamples; }
   int shadow_size() const { return context_.context.shadowSize; }
+  bool reflections() const { return scene_.scene.flags[mjRND_REFLECTION] != 0; }
   int height() const { return settings_.height; }
   const mjModel* model() const { return model_; }
   // The scene of the last Render (its OpenGL cameras say where the view was).

@@ -67,16 +67,17 @@ struct OverlaySwitches {
   bool text = true;
 };
 
-// Widths are in metres (capsule radii, half widths of flat bars) except the sampled plans,
-// which are drawn as lines a few pixels wide: there can be hundreds of them, and software
-// rasterisers spend about ten times more on a capsule than on a flat bar, and three times more
-// on a bar than on a line.
+// Widths are in metres (capsule radii, half widths of flat bars), except for the sampled plans
+// and the trails, which are drawn as lines a few pixels wide: there can be thousands of their
+// segments, and a software rasteriser spends about ten times more on a capsule than on a flat
+// bar, and three times more on a bar than on a line.
 struct OverlayStyle {
   double sampled_line_pixels = 1.5;
-  double executed_width = 0.05;   // capsules
-  double compared_width = 0.035;  // guided and unguided plans, capsules
-  double trail_width = 0.025;     // flat bars
-  double min_segment = 0.05;      // shorter steps of a polyline are merged into the next one
+  double trail_line_pixels = 2.0;
+  double executed_width = 0.05;    // capsules
+  double compared_width = 0.035;   // guided and unguided plans, capsules
+  double min_segment = 0.05;       // shorter steps of a plan are merged into the next one
+  double trail_min_segment = 0.2;  // likewise for trails, which have a point per control step
   Rgba sampled_rgba = {0.35f, 0.55f, 1.0f, 0.45f};
   Rgba executed_rgba = {0.05f, 0.15f, 0.85f, 1.0f};
   Rgba guided_rgba = {0.10f, 0.75f, 0.20f, 0.95f};

@@ -240,12 +240,12 @@ OverlayGeomCount AppendOverlayGeoms(const OverlayFrame& frame, const OverlaySwit
     for (const SocialEllipse& ellipse : frame.ellipses) AddSocialEllipse(ellipse, style, &sink);
   }
   if (switches.robot_trails) {
-    AddPolylines(frame.robot_trails, Stroke::kBar, kTrailZ, style.trail_width,
-                 style.robot_trail_rgba, style.min_segment, &sink);
+    AddPolylines(frame.robot_trails, Stroke::kLine, kTrailZ, style.trail_line_pixels,
+                 style.robot_trail_rgba, style.trail_min_segment, &sink);
   }
   if (switches.entity_trails) {
-    AddPolylines(frame.entity_trails, Stroke::kBar, kTrailZ, style.trail_width,
-                 style.entity_trail_rgba, style.min_segment, &sink);
+    AddPolylines(frame.entity_trails, Stroke::kLine, kTrailZ, style.trail_line_pixels,
+                 style.entity_trail_rgba, style.trail_min_segment, &sink);
   }
   if (switches.sampled_plans) {
     AddPolylines(frame.sampled_plans, Stroke::kLine, kSampledZ, style.sampled_line_pixels,

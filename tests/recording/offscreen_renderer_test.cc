@@ -70,6 +70,7 @@ TEST_F(OffscreenRendererTest, RobotsAppearWhereTheOverviewProjectsThem) {
   settings.height = kHeight;
   settings.multisamples = RenderSettings::kModelValue;
   settings.shadow_size = RenderSettings::kModelValue;
+  settings.reflections = RenderSettings::kModelValue;
   OffscreenRenderer renderer(gl_, model_.get(), settings);
   const std::vector<unsigned char> rgb = Draw(renderer, OverlayFrame{});
   ASSERT_EQ(rgb.size(), 3u * kWidth * kHeight);
@@ -95,26 +96,35 @@ TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRendere
   RenderSettings settings = Fast();
   settings.multisamples = RenderSettings::kModelValue;
   settings.shadow_size = RenderSettings::kModelValue;
+  settings.reflections = RenderSettings::kModelValue;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
     EXPECT_EQ(renderer.multisamples(), 4);
     EXPECT_EQ(renderer.shadow_size(), 2048);
+    EXPECT_TRUE(renderer.reflections());
   }
   settings.multisamples = 0;  // drivers may round other counts up (Mesa makes 2 into 4)
   settings.shadow_size = 512;
+  settings.reflections = 0;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
     EXPECT_EQ(renderer.multisamples(), 0);
     EXPECT_EQ(renderer.shadow_size(), 512);
+    EXPECT_FALSE(renderer.reflections());
   }
   settings.multisamples = RenderSettings::kAuto;
   settings.shadow_size = RenderSettings::kAuto;
+  settings.reflections = RenderSettings::kAuto;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
     EXPECT_EQ(renderer.multisamples(), gl_.IsSoftware() ? 0 : 4);
     EXPECT_EQ(renderer.shadow_size(), gl_.IsSoftware() ? 1024 : 2048);
+    EXPECT_EQ(renderer.reflections(), !gl_.IsSoftware());
   }
   settings.multisamples = -5;
+  EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
+  settings.multisamples = 0;
+  settings.reflections = -3;
   EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
 }
 

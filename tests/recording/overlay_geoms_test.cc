@@ -67,17 +67,33 @@ TEST(OverlayGeoms, DenseTrailIsMergedIntoStepsOfAtLeastMinSegment) {
   OverlayFrame frame;
   frame.robot_trails.push_back(trail);
   OverlayStyle style;
-  style.min_segment = 0.045;  // below the 5 cm that five 1 cm steps add up to
+  style.trail_min_segment = 0.045;  // below the 5 cm that five 1 cm steps add up to
   const OverlayGeomCount count =
       AppendOverlayGeoms(frame, Only(&OverlaySwitches::robot_trails), style, scene.get());
   EXPECT_EQ(count.added, 20);
   double covered = 0.0;
   for (int i = 0; i < scene.ngeom(); ++i) {
-    EXPECT_EQ(scene.geom(i).type, mjGEOM_BOX);
-    // Flat bars overlap by their half width at each end to hide the joints.
-    covered += 2.0 * (scene.geom(i).size[0] - style.trail_width);
+    EXPECT_EQ(scene.geom(i).type, mjGEOM_LINE);
+    EXPECT_NEAR(scene.geom(i).pos[0], 0.05 * i, 1e-5);  // a line starts at its first point
+    covered += scene.geom(i).size[2];                   // and is that long
   }
   EXPECT_NEAR(covered, 1.0, 1e-5);
+}
+
+TEST(OverlayGeoms, EllipseOutlineBarsOverlapToHideTheirJoints) {
+  Scene scene(100);
+  OverlayFrame frame;
+  frame.ellipses.push_back({{0, 0}, 0.0, 2.0, 1.0, Role::kPha});
+  OverlayStyle style;
+  style.ellipse_steps = 1;  // one strip, then two outline bars: (0,-1)-(2,0) and (2,0)-(0,1)
+  AppendOverlayGeoms(frame, Only(&OverlaySwitches::ellipses), style, scene.get());
+  ASSERT_EQ(scene.ngeom(), 3);
+  const mjvGeom& bar = scene.geom(1);
+  EXPECT_EQ(bar.type, mjGEOM_BOX);
+  EXPECT_NEAR(bar.pos[0], 1.0, 1e-6);
+  EXPECT_NEAR(bar.pos[1], -0.5, 1e-6);
+  EXPECT_NEAR(bar.size[0], 0.5 * std::sqrt(5.0) + style.ellipse_edge_width, 1e-6);
+  EXPECT_NEAR(bar.size[1], style.ellipse_edge_width, 1e-6);
 }
 
 TEST(OverlayGeoms, NonFinitePointsAreSkipped) {
