@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "harness/recording/recording_error.h"
@@ -92,6 +94,27 @@ TEST(EglContext, EnvironmentVariableDisablesEglWithAClearError) {
 TEST(EglContext, ZeroDoesNotDisable) {
   ScopedEnv env("SAGE_DISABLE_EGL", "0");
   EXPECT_NO_THROW(EglContext gl);
+}
+
+// A machine without any EGL driver, as glvnd sees it when pointed at no vendor file: the
+// failure names every platform tried. Run in a fresh process, since glvnd loads its vendors
+// once per process.
+TEST(EglContextDeathTest, NoEglDriverGivesOneLineNamingWhatWasTried) {
+  ::testing::FLAGS_gtest_death_test_style = "threadsafe";
+  ScopedEnv env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent/egl_vendor.json");
+  EXPECT_EXIT(
+      {
+        try {
+          EglContext gl;
+        } catch (const RecordingError& error) {
+          std::fprintf(stderr, "%s\n", error.what());
+          std::exit(0);
+        }
+        std::exit(1);
+      },
+      ::testing::ExitedWithCode(0),
+      "EGL: no OpenGL context: device platform \\(not supported\\), surfaceless platform "
+      "\\(not supported\\)\n");
 }
 
 TEST(EglContext, OptionDisablesEglWithAClearError) {
