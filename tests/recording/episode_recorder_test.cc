@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -106,6 +107,23 @@ TEST(EpisodeRecorder, OneSecondAtTenFpsGivesTenMp4FramesAndPngsOfTheRequestedSiz
     EXPECT_GT(testing_util::PixelVariance(image.pixels), 100.0) << name;
   }
   EXPECT_FALSE(fs::exists(fs::path(options.png_dir) / "frame_000001.png"));
+
+  // The video's first frame, decoded, is the first PNG up to H.264's loss: the rows, their
+  // order and the channels went to ffmpeg as they should.
+  const std::string decoded = (dir / "decoded.png").string();
+  ASSERT_EQ(
+      std::system(("ffmpeg -v error -y -i '" + options.mp4_path + "' -frames:v 1 '" + decoded + "'")
+                      .c_str()),
+      0);
+  const RgbImage first_png = ReadPng((fs::path(options.png_dir) / "frame_000000.png").string());
+  const RgbImage first_video = ReadPng(decoded);
+  ASSERT_EQ(first_video.pixels.size(), first_png.pixels.size());
+  double difference = 0.0;
+  for (size_t i = 0; i < first_png.pixels.size(); ++i) {
+    difference += std::abs(int(first_png.pixels[i]) - int(first_video.pixels[i]));
+  }
+  EXPECT_LT(difference / first_png.pixels.size(), 4.0);  // 1.7 measured
+  fs::remove(decoded);
   // Nothing else: no temporaries or ffmpeg logs left beside the video.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
   fs::remove_all(dir);
