@@ -1,13 +1,19 @@
 # Command-line programs: every experiments/<name>_main.cc becomes the program `sage_<name>`
 # (run an episode or a plan file, generate data, train, plan, the tables, the embodied runs).
 # Google Benchmark programs: experiments/bench/<name>_bench.cc becomes `sage_<name>_bench`.
+# Code shared by the programs (planner factory, command-line helpers, table runners).
+file(GLOB experiments_lib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cc)
+add_library(sage_experiments ${experiments_lib_sources})
+target_include_directories(sage_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sage_experiments PUBLIC sage_harness sage_core nlohmann_json::nlohmann_json)
+target_precompile_headers(sage_experiments REUSE_FROM sage_torch_pch)
+
 file(GLOB program_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_main.cc)
 foreach(source ${program_sources})
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_main$" "" name ${stem})
   add_executable(sage_${name} ${source})
-  target_link_libraries(sage_${name} PRIVATE sage_harness sage_core CLI11::CLI11
-                        nlohmann_json::nlohmann_json)
+  target_link_libraries(sage_${name} PRIVATE sage_experiments CLI11::CLI11)
   target_compile_definitions(sage_${name} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_precompile_headers(sage_${name} REUSE_FROM sage_torch_pch)
 endforeach()
@@ -18,7 +24,7 @@ if(SAGE_BUILD_BENCHMARKS)
   foreach(source ${bench_sources})
     get_filename_component(stem ${source} NAME_WE)
     add_executable(sage_${stem} ${source})
-    target_link_libraries(sage_${stem} PRIVATE sage_harness sage_core benchmark::benchmark)
+    target_link_libraries(sage_${stem} PRIVATE sage_experiments benchmark::benchmark)
     target_compile_definitions(sage_${stem} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_precompile_headers(sage_${stem} REUSE_FROM sage_torch_pch)
   endforeach()

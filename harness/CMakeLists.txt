@@ -11,6 +11,7 @@ file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(sage_harness ${harness_sources})
 target_include_directories(sage_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sage_harness
-  PUBLIC sage_core sage_controllers sage_mjcf sage_harness_recording mujoco::mujoco Eigen3::Eigen
+  PUBLIC sage_core_base sage_core_sim sage_controllers sage_mjcf sage_harness_recording
+         mujoco::mujoco Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_precompile_headers(sage_harness REUSE_FROM sage_torch_pch)

@@ -1,0 +1,69 @@
+// Moves the scenario's entities: replays recorded trajectories (interpolated, heading from motion)
+// or simulates the role-aware social force reacting to robots, other entities and walls.
+#pragma once
+
+#include <Eigen/Core>
+#include <string_view>
+#include <vector>
+
+#include "mjcf/layout.h"
+#include "mjcf/scenario.h"
+#include "sage_core/sim/social_force.h"
+
+namespace sage {
+
+struct EntityState {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  Role role = Role::kPha;
+  Eigen::Vector2d geometry = Eigen::Vector2d::Zero();  // (length, width)
+  double radius = 0.0;                                 // circumscribed
+};
+
+// kScenario: simulate entities that have a behaviour, replay the others. kReplay: replay every
+// entity (a recorded trajectory is required). kSocialForce: simulate every entity, deriving a
+// behaviour from the recorded trajectory where the scenario has none.
+enum class EntityMotionMode { kScenario, kReplay, kSocialForce };
+std::string_view EntityMotionModeName(EntityMotionMode mode);
+
+class EntityDriver {
+ public:
+  // Throws HarnessError naming the entity when the mode needs data the scenario lacks.
+  EntityDriver(const Scenario& scenario, const Layout& layout, EntityMotionMode mode,
+               const SocialForceParams& params = SocialForceParams());
+
+  // Advances every entity from the previous update to time t. Robots (positions, velocities,
+  // circumscribed radius) repel simulated entities but are not moved by them.
+  void Update(double t, const std::vector<Eigen::Vector2d>& robot_positions,
+              const std::vector<Eigen::Vector2d>& robot_velocities, double robot_radius);
+
+  const std::vector<EntityState>& states() const { return states_; }
+  // Position at time t >= the last update time: exact for replays, constant-velocity
+  // extrapolation for simulated entities (used to move mocap bodies between control ticks).
+  Eigen::Vector2d PositionAt(int entity, double t) const;
+
+ private:
+  struct Simulated {
+    int entity;                     // index into the scenario's entities
+    std::vector<Eigen::Vector2d> waypoints;
+    size_t next_waypoint = 0;
+    double start_time = 0.0;
+    double desired_speed = 0.0;
+    bool loop = false;
+  };
+
+  void UpdateReplay(int entity, double t);
+  void UpdateHeading(EntityState& state);
+
+  std::vector<EntitySpec> specs_;
+  std::vector<bool> simulated_flag_;
+  std::vector<Simulated> simulated_;
+  std::vector<Obstacle> obstacles_;
+  SocialForceModel model_;
+  std::vector<EntityState> states_;
+  std::vector<SocialForceAgent> agents_;  // scratch: simulated entities, then robots
+  double time_ = 0.0;
+};
+
+}  // namespace sage

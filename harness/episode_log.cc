@@ -1,0 +1,276 @@
+#include "harness/episode_log.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "sage_core/runtime.h"
+
+namespace sage {
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+std::string PathIn(const std::string& dir, const char* name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+// Appends a number in a compact, deterministic form (6 significant digits).
+void Append(std::string& out, double value) {
+  char buffer[32];
+  const int n = std::snprintf(buffer, sizeof(buffer), "%.6g", value);
+  out.append(buffer, n);
+}
+
+ordered_json ToJson(const Eigen::Vector2d& v) { return ordered_json::array({v.x(), v.y()}); }
+
+ordered_json ToJson(const KinematicViolationCounts& c) {
+  return {{"steps", c.steps},           {"speed", c.speed},
+          {"lateral", c.lateral},       {"yaw_rate", c.yaw_rate},
+          {"max_speed", c.max_speed},   {"max_lateral", c.max_lateral},
+          {"max_yaw_rate", c.max_yaw_rate}, {"feasible", c.feasible()}};
+}
+
+ordered_json ToJson(const RobotMetrics& m) {
+  return {
+      {"success", m.success()},
+      {"reached", m.reached},
+      {"time_to_goal", m.time_to_goal},
+      {"final_goal_distance", m.final_goal_distance},
+      {"path_length", m.path_length},
+      {"shortest_path", m.shortest_path},
+      {"spl", m.spl},
+      {"mean_speed", m.mean_speed},
+      {"max_speed", m.max_speed},
+      {"mean_acceleration", m.mean_acceleration},
+      {"max_acceleration", m.max_acceleration},
+      {"rms_jerk", m.rms_jerk},
+      {"stalled_time", m.stalled_time},
+      {"speed_violation_rate", m.speed_violation_rate},
+      {"lateral_violation_rate", m.lateral_violation_rate},
+      {"yaw_rate_violation_rate", m.yaw_rate_violation_rate},
+      {"max_lateral_slip", m.max_lateral_slip},
+      {"max_yaw_rate", m.max_yaw_rate},
+      {"margin_breach_rate", m.margin_breach_rate},
+      {"svr", m.svr},
+      {"pir", m.pir},
+      {"interaction_pair_ticks", m.interaction_pair_ticks},
+      {"zone_share", {{"intimate", m.zone_share[0]},
+                      {"personal", m.zone_share[1]},
+                      {"social", m.zone_share[2]}}},
+      {"min_entity_distance", m.min_entity_distance},
+      {"min_entity_clearance", m.min_entity_clearance},
+      {"min_robot_distance", m.min_robot_distance},
+      {"min_wall_clearance", m.min_wall_clearance},
+      {"contacts", {{"entity", m.contacts_entity},
+                    {"entity_PHA", m.contacts_entity_by_role[0]},
+                    {"entity_HNAA", m.contacts_entity_by_role[1]},
+                    {"entity_SSAA", m.contacts_entity_by_role[2]},
+                    {"robot", m.contacts_robot},
+                    {"wall", m.contacts_wall}}},
+      {"tracking_error", {{"mean", m.mean_tracking_error},
+                          {"max", m.max_tracking_error},
+                          {"samples", m.tracking_samples}}},
+      {"plan_violation_rate", {{"steps", m.planned_steps},
+                               {"speed", m.plan_speed_violation_rate},
+                               {"lateral", m.plan_lateral_violation_rate},
+                               {"yaw_rate", m.plan_yaw_rate_violation_rate}}},
+  };
+}
+
+ordered_json ConfigJson(const EpisodeConfig& c, double duration) {
+  ordered_json provenance = ordered_json::object();
+  for (const auto& [k, v] : c.provenance) provenance[k] = v;
+  return {{"physics_hz", 1.0 / c.physics_dt},
+          {"control_hz", 1.0 / (c.physics_dt * c.control_decimation)},
+          {"replan_period", c.replan_period},
+          {"duration", duration},
+          {"entity_mode", std::string(EntityMotionModeName(c.entity_mode))},
+          {"open_loop", c.open_loop},
+          {"stop_when_done", c.stop_when_done},
+          {"deadline_s", c.deadline},
+          {"tracker", {{"k_x", c.gains.k_x},
+                       {"k_y", c.gains.k_y},
+                       {"k_theta", c.gains.k_theta},
+                       {"v_max", c.limits.v_max},
+                       {"omega_max", c.limits.omega_max}}},
+          {"provenance", provenance}};
+}
+
+}  // namespace
+
+EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_entities)
+    : out_dir_(out_dir),
+      log_entities_(log_entities),
+      log_(PathIn(out_dir, "log.jsonl")),
+      plans_(PathIn(out_dir, "plans.jsonl")),
+      events_(PathIn(out_dir, "events.jsonl")) {}
+
+void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& config,
+                             uint64_t seed, const std::string& planner) {
+  const double duration = config.duration > 0 ? config.duration : scenario.duration;
+  ordered_json header = {
+      {"type", "header"},
+      {"schema", "sage-log/1"},
+      {"scenario", scenario.name},
+      {"planner", planner},
+      {"seed", seed},
+      {"config", ConfigJson(config, duration)},
+      {"robot_fields",
+       {"x", "y", "yaw", "vx", "vy", "v_forward", "v_lateral", "yaw_rate", "wheel_left",
+        "wheel_right", "cmd_v", "cmd_omega", "err_along", "err_cross", "goal_distance", "reached"}},
+      {"entity_fields", {"x", "y", "heading"}},
+      {"entities_logged", log_entities_},
+  };
+  log_.Write(header.dump());
+}
+
+void EpisodeLog::WriteTick(const TickSnapshot& tick) {
+  std::string& s = line_;
+  s.clear();
+  s += "{\"t\":";
+  Append(s, tick.time);
+  s += ",\"r\":[";
+  for (size_t j = 0; j < tick.robots.size(); ++j) {
+    const RobotTickState& r = tick.robots[j];
+    if (j) s += ',';
+    s += '[';
+    const double values[] = {r.pose.position.x(), r.pose.position.y(), r.pose.yaw,
+                             r.velocity.x(),      r.velocity.y(),      r.forward,
+                             r.lateral,           r.yaw_rate,          r.left_wheel,
+                             r.right_wheel,       r.command.v,         r.command.omega,
+                             r.command.error.along, r.command.error.cross, r.goal_distance};
+    for (double v : values) {
+      Append(s, v);
+      s += ',';
+    }
+    s += r.reached ? '1' : '0';
+    s += ']';
+  }
+  s += ']';
+  if (log_entities_) {
+    s += ",\"e\":[";
+    const std::vector<EntityState>& entities = *tick.entities;
+    for (size_t k = 0; k < entities.size(); ++k) {
+      if (k) s += ',';
+      s += '[';
+      Append(s, entities[k].position.x());
+      s += ',';
+      Append(s, entities[k].position.y());
+      s += ',';
+      Append(s, entities[k].heading);
+      s += ']';
+    }
+    s += ']';
+  }
+  s += '}';
+  log_.Write(s);
+}
+
+void EpisodeLog::WritePlan(double t, const PlanSet& plan, const std::string& planner) {
+  ordered_json chosen = ordered_json::array();
+  for (const VelocitySequence& v : plan.chosen) {
+    ordered_json steps = ordered_json::array();
+    for (const Eigen::Vector2d& x : v) steps.push_back(ToJson(x));
+    chosen.push_back(steps);
+  }
+  ordered_json record = {{"t", t},
+                         {"planner", planner},
+                         {"samples", plan.robot_samples.size()},
+                         {"chosen_sample", plan.chosen_sample},
+                         {"choice", plan.choice},
+                         {"sample_energy", plan.sample_energy},
+                         {"chosen", chosen}};
+  plans_.Write(record.dump());
+}
+
+void EpisodeLog::WriteEvent(const ViolationEvent& e) {
+  static const char* kOwner[] = {"none", "robot", "entity", "wall", "floor"};
+  ordered_json record = {{"start", e.start},
+                         {"end", e.end},
+                         {"duration", e.end - e.start},
+                         {"kind", std::string(ViolationKindName(e.kind))},
+                         {"robot", e.robot},
+                         {"other", kOwner[static_cast<int>(e.other)]},
+                         {"other_index", e.other_index},
+                         {"peak", e.peak}};
+  if (e.other == GeomOwner::kEntity) {
+    record["other_role"] = std::string(TraitsOf(e.other_role).name);
+  }
+  events_.Write(record.dump());
+}
+
+void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& config,
+                              uint64_t seed, const std::string& planner,
+                              const EpisodeResult& result) {
+  const double duration = config.duration > 0 ? config.duration : scenario.duration;
+  ordered_json robots = ordered_json::array();
+  int successes = 0, reached = 0;
+  for (const RobotMetrics& m : result.robots) {
+    robots.push_back(ToJson(m));
+    successes += m.success();
+    reached += m.reached;
+  }
+  ordered_json counts = ordered_json::object();
+  for (int k = 0; k < kNumViolationKinds; ++k) {
+    counts[std::string(ViolationKindName(static_cast<ViolationKind>(k)))] =
+        result.violation_counts[k];
+  }
+  const double n = std::max<size_t>(result.robots.size(), 1);
+  const PlannerStats& ps = result.planner;
+  ordered_json summary = {
+      {"schema", "sage-summary/1"},
+      {"status", result.failed ? "failed" : "completed"},
+      {"failure", result.failure},
+      {"scenario_name", scenario.name},
+      {"seed", seed},
+      {"git_revision", GitRevision()},
+      {"planner", {{"name", planner},
+                   {"calls", ps.calls},
+                   {"latency_ms", {{"mean", ps.mean_ms},
+                                   {"p50", ps.p50_ms},
+                                   {"p95", ps.p95_ms},
+                                   {"max", ps.max_ms}}},
+                   {"split_ms", {{"encoder", ps.mean_split.encoder_ms},
+                                 {"denoiser", ps.mean_split.denoiser_ms},
+                                 {"guidance", ps.mean_split.guidance_ms}}},
+                   {"deadline_misses", ps.deadline_misses}}},
+      {"episode", {{"sim_time", result.sim_time},
+                   {"physics_steps", result.physics_steps},
+                   {"wall_seconds", result.wall_seconds},
+                   {"physics_wall_seconds", result.physics_wall_seconds},
+                   {"real_time_factor", result.sim_time / std::max(result.wall_seconds, 1e-9)},
+                   {"success_rate", successes / n},
+                   {"goal_rate", reached / n},
+                   {"violation_intervals", counts}}},
+      {"robots", robots},
+      {"config", ConfigJson(config, duration)},
+      {"scenario", ordered_json::parse(ScenarioToJson(scenario))},
+  };
+  if (!result.plan_check.empty()) {
+    ordered_json checks = ordered_json::array();
+    for (const RobotPlanCheck& c : result.plan_check) {
+      ordered_json steps = ordered_json::array();
+      for (const PlanStepCheck& s : c.steps) {
+        steps.push_back({{"t", s.time},
+                         {"planned", {{"speed", s.planned_speed},
+                                      {"lateral", s.planned_lateral},
+                                      {"yaw_rate", s.planned_yaw_rate},
+                                      {"position", ToJson(s.planned_position)}}},
+                         {"executed", {{"speed", s.executed_speed},
+                                       {"lateral", s.executed_lateral},
+                                       {"yaw_rate", s.executed_yaw_rate},
+                                       {"position", ToJson(s.executed_position)}}},
+                         {"position_error", s.position_error}});
+      }
+      checks.push_back({{"planned_violations", ToJson(c.planned)},
+                        {"executed_violations", ToJson(c.executed)},
+                        {"steps", steps}});
+    }
+    summary["plan_check"] = checks;
+  }
+  WriteFileAtomic(PathIn(out_dir_, "summary.json"), summary.dump(2) + "\n");
+}
+
+}  // namespace sage

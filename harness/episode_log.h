@@ -1,0 +1,36 @@
+// The files of an episode's output folder: log.jsonl (one record per control tick), plans.jsonl
+// (one per plan), events.jsonl (one per violation), all flushed per record, and summary.json.
+#pragma once
+
+#include <string>
+
+#include "harness/episode.h"
+#include "harness/jsonl_writer.h"
+
+namespace sage {
+
+class EpisodeLog {
+ public:
+  EpisodeLog(const std::string& out_dir, bool log_entities);
+
+  // The first log.jsonl record: column names, rates, seed, planner (no wall-clock values, so that
+  // the same seed gives the same log byte for byte).
+  void WriteHeader(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
+                   const std::string& planner);
+  void WriteTick(const TickSnapshot& tick);
+  void WritePlan(double t, const PlanSet& plan, const std::string& planner);
+  void WriteEvent(const ViolationEvent& event);
+  // summary.json, atomically: per-robot and per-episode metrics, scenario, config, seed, revision.
+  void WriteSummary(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
+                    const std::string& planner, const EpisodeResult& result);
+
+ private:
+  std::string out_dir_;
+  bool log_entities_;
+  JsonlWriter log_;
+  JsonlWriter plans_;
+  JsonlWriter events_;
+  std::string line_;  // reused buffer
+};
+
+}  // namespace sage

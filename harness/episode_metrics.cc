@@ -1,0 +1,188 @@
+#include "harness/episode_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sage {
+namespace {
+
+constexpr double kSensingRange = 10.0;
+
+}  // namespace
+
+double InteractionRadius(Role role, double entity_radius, double entity_speed) {
+  const RoleTraits& pha = TraitsOf(Role::kPha);
+  if (role == Role::kPha) return 3.6;
+  const double pha_radius = CircumscribedRadius(pha.length, pha.width);
+  const double r = 3.6 + std::max(0.0, entity_radius - pha_radius) +
+                   1.0 * std::max(0.0, entity_speed - pha.nominal_speed);
+  return std::min(r, kSensingRange);
+}
+
+EpisodeMetrics::EpisodeMetrics(const SafetyProfile& profile, const Layout& layout,
+                               double robot_radius, double tick_dt,
+                               const std::vector<Eigen::Vector2d>& starts,
+                               const std::vector<Eigen::Vector2d>& goals)
+    : profile_(profile), layout_(layout), robot_radius_(robot_radius), tick_dt_(tick_dt) {
+  robots_.resize(starts.size());
+  for (size_t j = 0; j < starts.size(); ++j) {
+    robots_[j].m.shortest_path = (goals[j] - starts[j]).norm();
+  }
+}
+
+void EpisodeMetrics::Tick(const TickSnapshot& tick) {
+  const std::vector<EntityState>& entities = *tick.entities;
+  for (size_t j = 0; j < tick.robots.size(); ++j) {
+    const RobotTickState& r = tick.robots[j];
+    Accumulator& a = robots_[j];
+    RobotMetrics& m = a.m;
+    const Eigen::Vector2d& p = r.pose.position;
+    const double speed = r.velocity.norm();
+    ++a.ticks;
+    a.speed_sum += speed;
+    m.max_speed = std::max(m.max_speed, speed);
+    if (a.has_last) {
+      m.path_length += (p - a.last_position).norm();
+      const Eigen::Vector2d accel = (r.velocity - a.last_velocity) / tick_dt_;
+      a.accel_sum += accel.norm();
+      m.max_acceleration = std::max(m.max_acceleration, accel.norm());
+      ++a.accel_ticks;
+      if (a.has_accel) {
+        a.jerk_sq_sum += ((accel - a.last_accel) / tick_dt_).squaredNorm();
+        ++a.jerk_ticks;
+      }
+      a.last_accel = accel;
+      a.has_accel = true;
+    }
+    a.last_position = p;
+    a.last_velocity = r.velocity;
+    a.has_last = true;
+    if (!m.reached && r.reached) {
+      m.reached = true;
+      m.time_to_goal = tick.time;
+    }
+    if (!r.reached && speed < kStallSpeed) m.stalled_time += tick_dt_;
+    m.final_goal_distance = r.goal_distance;
+    a.speed_viol += speed > profile_.v_max;
+    a.lateral_viol += std::abs(r.lateral) > profile_.v_lat_max;
+    a.yaw_viol += std::abs(r.yaw_rate) > profile_.omega_max;
+    m.max_lateral_slip = std::max(m.max_lateral_slip, std::abs(r.lateral));
+    m.max_yaw_rate = std::max(m.max_yaw_rate, std::abs(r.yaw_rate));
+
+    bool breach = false;
+    double nearest = 1e9;
+    const double c = std::cos(r.pose.yaw), s = std::sin(r.pose.yaw);
+    for (const EntityState& e : entities) {
+      const Eigen::Vector2d d = e.position - p;
+      const double dist = d.norm();
+      nearest = std::min(nearest, dist);
+      m.min_entity_distance = std::min(m.min_entity_distance, dist);
+      m.min_entity_clearance = std::min(m.min_entity_clearance, dist - robot_radius_ - e.radius);
+      breach |= dist < SafetyMargin(profile_, robot_radius_, e.radius);
+      if (dist > InteractionRadius(e.role, e.radius, e.velocity.norm())) continue;
+      ++m.interaction_pair_ticks;
+      a.pir_ticks += dist < profile_.personal_radius;
+      const RoleTraits& traits = TraitsOf(e.role);
+      const double lon = c * d.x() + s * d.y();
+      const double lat = -s * d.x() + c * d.y();
+      a.svr_ticks += lon >= 0 && traits.sigma_lon > 0 &&
+                     std::pow(lon / traits.sigma_lon, 2) + std::pow(lat / traits.sigma_lat, 2) < 1;
+    }
+    for (size_t i = 0; i < tick.robots.size(); ++i) {
+      if (i == j) continue;
+      const double dist = (tick.robots[i].pose.position - p).norm();
+      m.min_robot_distance = std::min(m.min_robot_distance, dist);
+      breach |= dist < SafetyMargin(profile_, robot_radius_, robot_radius_);
+    }
+    a.breach_ticks += breach;
+    if (nearest < kIntimateZone) {
+      ++a.zone_ticks[0];
+    } else if (nearest < kPersonalZone) {
+      ++a.zone_ticks[1];
+    } else if (nearest < kSocialZone) {
+      ++a.zone_ticks[2];
+    }
+    m.min_wall_clearance = std::min(m.min_wall_clearance, layout_.Clearance(p) - robot_radius_);
+  }
+}
+
+void EpisodeMetrics::Event(const ViolationEvent& event) {
+  RobotMetrics& m = robots_.at(event.robot).m;
+  switch (event.kind) {
+    case ViolationKind::kContactEntity:
+      ++m.contacts_entity;
+      if (event.other_role != Role::kRobot) ++m.contacts_entity_by_role[RoleId(event.other_role)];
+      break;
+    case ViolationKind::kContactRobot:
+      ++m.contacts_robot;
+      break;
+    case ViolationKind::kContactWall:
+      ++m.contacts_wall;
+      break;
+    default:
+      break;
+  }
+}
+
+void EpisodeMetrics::PlanIssued(int robot, double t, const Eigen::Vector2d& p0, double theta0,
+                                const VelocitySequence& velocities) {
+  Accumulator& a = robots_.at(robot);
+  a.plan_t0 = t;
+  a.plan_positions = IntegratePositions(p0, velocities);
+  a.next_step = 0;
+  const std::vector<Eigen::Vector2d> v(velocities.begin(), velocities.end());
+  const KinematicViolationCounts counts = CountKinematicViolations(
+      ComputeVelocityKinematics(v, theta0, kStepDt),
+      {profile_.v_max, profile_.v_lat_max, profile_.omega_max});
+  a.m.planned_steps += counts.steps;
+  a.plan_speed += counts.speed;
+  a.plan_lateral += counts.lateral;
+  a.plan_yaw += counts.yaw_rate;
+}
+
+void EpisodeMetrics::Track(int robot, double t, const Eigen::Vector2d& position) {
+  Accumulator& a = robots_.at(robot);
+  // Compare at each plan step time that has come (within half a control tick).
+  while (a.next_step < kPredSteps &&
+         t + 0.5 * tick_dt_ >= a.plan_t0 + kStepDt * (a.next_step + 1)) {
+    const double error = (position - a.plan_positions[a.next_step]).norm();
+    a.tracking_sum += error;
+    a.m.max_tracking_error = std::max(a.m.max_tracking_error, error);
+    ++a.m.tracking_samples;
+    ++a.next_step;
+  }
+}
+
+std::vector<RobotMetrics> EpisodeMetrics::Finish(double duration) const {
+  (void)duration;
+  std::vector<RobotMetrics> out;
+  for (const Accumulator& a : robots_) {
+    RobotMetrics m = a.m;
+    const double ticks = std::max<long>(a.ticks, 1);
+    m.mean_speed = a.speed_sum / ticks;
+    m.mean_acceleration = a.accel_ticks ? a.accel_sum / a.accel_ticks : 0.0;
+    m.rms_jerk = a.jerk_ticks ? std::sqrt(a.jerk_sq_sum / a.jerk_ticks) : 0.0;
+    m.speed_violation_rate = a.speed_viol / ticks;
+    m.lateral_violation_rate = a.lateral_viol / ticks;
+    m.yaw_rate_violation_rate = a.yaw_viol / ticks;
+    m.margin_breach_rate = a.breach_ticks / ticks;
+    if (m.interaction_pair_ticks > 0) {
+      m.svr = static_cast<double>(a.svr_ticks) / m.interaction_pair_ticks;
+      m.pir = static_cast<double>(a.pir_ticks) / m.interaction_pair_ticks;
+    }
+    for (int z = 0; z < 3; ++z) m.zone_share[z] = a.zone_ticks[z] / ticks;
+    m.mean_tracking_error = m.tracking_samples ? a.tracking_sum / m.tracking_samples : 0.0;
+    if (m.planned_steps > 0) {
+      m.plan_speed_violation_rate = static_cast<double>(a.plan_speed) / m.planned_steps;
+      m.plan_lateral_violation_rate = static_cast<double>(a.plan_lateral) / m.planned_steps;
+      m.plan_yaw_rate_violation_rate = static_cast<double>(a.plan_yaw) / m.planned_steps;
+    }
+    m.spl = m.success() && m.shortest_path > 0
+                ? m.shortest_path / std::max(m.path_length, m.shortest_path)
+                : (m.success() ? 1.0 : 0.0);
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace sage

@@ -1,0 +1,30 @@
+// Append-only JSON-lines files flushed after every record, and atomic whole-file writes, so a log
+// stays valid after a kill and a summary is either complete or absent.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace sage {
+
+class JsonlWriter {
+ public:
+  // Truncates or creates `path`; throws HarnessError naming the file on failure.
+  explicit JsonlWriter(const std::string& path);
+  // One record; `line` must be a JSON object without a newline.
+  void Write(const std::string& line);
+  const std::string& path() const { return path_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+};
+
+// Writes `content` to `path` through a temporary file in the same folder and a rename.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace sage

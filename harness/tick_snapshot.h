@@ -1,0 +1,43 @@
+// The state of one control tick as the monitors, metrics, logs and recorder read it: measured
+// robot motion, entity states and the contacts MuJoCo reported since the previous tick.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "controllers/diff_drive_tracker.h"
+#include "controllers/pose2.h"
+#include "harness/entity_driver.h"
+#include "harness/scene_index.h"
+
+namespace sage {
+
+struct RobotTickState {
+  Pose2 pose;
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // world frame (m/s)
+  double forward = 0.0;    // body-frame forward speed (m/s)
+  double lateral = 0.0;    // body-frame lateral (slip) speed (m/s)
+  double yaw_rate = 0.0;   // rad/s
+  double left_wheel = 0.0;   // measured wheel speeds (rad/s)
+  double right_wheel = 0.0;
+  double goal_distance = 0.0;
+  bool reached = false;    // within d_goal of the goal at some tick so far
+  TrackerCommand command;  // what the controller asked for at this tick
+};
+
+// A robot touching something, with the deepest penetration seen since the previous tick.
+struct ContactHit {
+  int robot = -1;
+  GeomOwner other = GeomOwner::kOther;  // kRobot, kEntity or kWall
+  int other_index = -1;
+  double penetration = 0.0;  // m, positive when overlapping
+};
+
+struct TickSnapshot {
+  double time = 0.0;
+  std::vector<RobotTickState> robots;
+  const std::vector<EntityState>* entities = nullptr;
+  std::vector<ContactHit> contacts;
+};
+
+}  // namespace sage

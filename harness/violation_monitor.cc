@@ -1,0 +1,157 @@
+#include "harness/violation_monitor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <utility>
+
+namespace sage {
+namespace {
+
+uint64_t Key(ViolationKind kind, int robot, GeomOwner other, int other_index) {
+  return (static_cast<uint64_t>(kind) << 56) | (static_cast<uint64_t>(robot & 0xffff) << 40) |
+         (static_cast<uint64_t>(other) << 32) | static_cast<uint32_t>(other_index + 1);
+}
+
+}  // namespace
+
+std::string_view ViolationKindName(ViolationKind kind) {
+  static constexpr std::array<std::string_view, kNumViolationKinds> kNames = {
+      "speed",         "lateral_slip",  "yaw_rate",         "contact_entity", "contact_robot",
+      "contact_wall",  "margin_breach", "social_intrusion", "personal_space"};
+  return kNames[static_cast<int>(kind)];
+}
+
+ViolationMonitor::ViolationMonitor(const SafetyProfile& profile, double robot_radius,
+                                   double tick_dt, Sink sink)
+    : profile_(profile), robot_radius_(robot_radius), tick_dt_(tick_dt), sink_(std::move(sink)) {}
+
+void ViolationMonitor::Report(ViolationKind kind, int robot, GeomOwner other, int other_index,
+                              Role role, double magnitude, const Eigen::Vector2d& where) {
+  active_.push_back({kind, where});
+  const uint64_t key = Key(kind, robot, other, other_index);
+  auto it = open_.find(key);
+  if (it == open_.end()) {
+    Open o;
+    o.event.kind = kind;
+    o.event.robot = robot;
+    o.event.other = other;
+    o.event.other_index = other_index;
+    o.event.other_role = role;
+    o.event.start = time_;
+    o.event.peak = magnitude;
+    o.last_tick = tick_;
+    open_.emplace(key, o);
+    ++counts_[static_cast<int>(kind)];
+    return;
+  }
+  it->second.last_tick = tick_;
+  it->second.event.peak = std::max(it->second.event.peak, magnitude);
+}
+
+void ViolationMonitor::Tick(const TickSnapshot& tick) {
+  time_ = tick.time;
+  active_.clear();
+  const std::vector<EntityState>& entities = *tick.entities;
+  const int n = static_cast<int>(tick.robots.size());
+  for (int j = 0; j < n; ++j) {
+    const RobotTickState& r = tick.robots[j];
+    const Eigen::Vector2d& p = r.pose.position;
+    const double speed = r.velocity.norm();
+    if (speed > profile_.v_max) {
+      Report(ViolationKind::kSpeed, j, GeomOwner::kOther, -1, Role::kRobot,
+             speed - profile_.v_max, p);
+    }
+    if (std::abs(r.lateral) > profile_.v_lat_max) {
+      Report(ViolationKind::kLateralSlip, j, GeomOwner::kOther, -1, Role::kRobot,
+             std::abs(r.lateral) - profile_.v_lat_max, p);
+    }
+    if (std::abs(r.yaw_rate) > profile_.omega_max) {
+      Report(ViolationKind::kYawRate, j, GeomOwner::kOther, -1, Role::kRobot,
+             std::abs(r.yaw_rate) - profile_.omega_max, p);
+    }
+    const double c = std::cos(r.pose.yaw), s = std::sin(r.pose.yaw);
+    for (size_t k = 0; k < entities.size(); ++k) {
+      const EntityState& e = entities[k];
+      const Eigen::Vector2d d = e.position - p;
+      const double dist = d.norm();
+      const double margin = SafetyMargin(profile_, robot_radius_, e.radius);
+      const int ki = static_cast<int>(k);
+      if (dist < margin) {
+        Report(ViolationKind::kMarginBreach, j, GeomOwner::kEntity, ki, e.role, margin - dist,
+               0.5 * (p + e.position));
+      }
+      if (dist < profile_.personal_radius) {
+        Report(ViolationKind::kPersonalSpace, j, GeomOwner::kEntity, ki, e.role,
+               profile_.personal_radius - dist, e.position);
+      }
+      const RoleTraits& traits = TraitsOf(e.role);
+      const double lon = c * d.x() + s * d.y();
+      const double lat = -s * d.x() + c * d.y();
+      if (lon >= 0 && traits.sigma_lon > 0) {
+        const double q = std::pow(lon / traits.sigma_lon, 2) + std::pow(lat / traits.sigma_lat, 2);
+        if (q < 1.0) {
+          Report(ViolationKind::kSocialIntrusion, j, GeomOwner::kEntity, ki, e.role, 1.0 - q,
+                 e.position);
+        }
+      }
+    }
+    for (int i = j + 1; i < n; ++i) {
+      const Eigen::Vector2d& q = tick.robots[i].pose.position;
+      const double dist = (q - p).norm();
+      const double margin = SafetyMargin(profile_, robot_radius_, robot_radius_);
+      if (dist < margin) {
+        Report(ViolationKind::kMarginBreach, j, GeomOwner::kRobot, i, Role::kRobot,
+               margin - dist, 0.5 * (p + q));
+      }
+    }
+  }
+  for (const ContactHit& hit : tick.contacts) {
+    ViolationKind kind = ViolationKind::kContactWall;
+    Role role = Role::kRobot;
+    Eigen::Vector2d where = tick.robots[hit.robot].pose.position;
+    if (hit.other == GeomOwner::kEntity) {
+      kind = ViolationKind::kContactEntity;
+      role = entities[hit.other_index].role;
+      where = 0.5 * (where + entities[hit.other_index].position);
+    } else if (hit.other == GeomOwner::kRobot) {
+      kind = ViolationKind::kContactRobot;
+      where = 0.5 * (where + tick.robots[hit.other_index].pose.position);
+    }
+    Report(kind, hit.robot, hit.other, hit.other_index, role, hit.penetration, where);
+  }
+  // Intervals not confirmed at this tick ended at it.
+  std::vector<ViolationEvent> ended;
+  for (auto it = open_.begin(); it != open_.end();) {
+    if (it->second.last_tick != tick_) {
+      it->second.event.end = tick.time;
+      ended.push_back(it->second.event);
+      it = open_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  Emit(ended);
+  ++tick_;
+}
+
+void ViolationMonitor::Emit(std::vector<ViolationEvent>& events) {
+  // Deterministic order for the log: by start time, then kind, robot, other.
+  std::sort(events.begin(), events.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.start, a.kind, a.robot, a.other, a.other_index) <
+           std::tie(b.start, b.kind, b.robot, b.other, b.other_index);
+  });
+  for (const ViolationEvent& e : events) sink_(e);
+}
+
+void ViolationMonitor::Finish(double t) {
+  std::vector<ViolationEvent> remaining;
+  for (auto& [key, open] : open_) {
+    open.event.end = std::max(t, open.event.start + tick_dt_);
+    remaining.push_back(open.event);
+  }
+  Emit(remaining);
+  open_.clear();
+}
+
+}  // namespace sage

@@ -1,0 +1,176 @@
+// The sage_run program on bad input: every malformed scenario or plan file gives a one-line error
+// naming the file and the field, and exit code 2; a good plan file runs and is checked.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "harness_test_util.h"
+
+namespace sage {
+namespace {
+
+using nlohmann::json;
+using testing::ReadFile;
+using testing::TempDir;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+RunResult RunCli(const std::string& args, const std::string& dir) {
+  const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+  const std::string command =
+      std::string(SAGE_BINARY_DIR "/experiments/sage_run ") + args + " > " + out + " 2> " + err;
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  return r;
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+json BaseScenario() {
+  Scenario s = testing::OpenScenario();
+  s.duration = 1.0;
+  s.entities.push_back(testing::HeadOnPedestrian());
+  return json::parse(ScenarioToJson(s));
+}
+
+void ExpectBadInput(const RunResult& r, const std::string& file, const std::string& field) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(field), std::string::npos) << r.err;
+}
+
+TEST(CliTest, GoodScenarioRuns) {
+  const std::string dir = TempDir("run");
+  const std::string path = Write(dir, "good.json", BaseScenario().dump());
+  const RunResult r = RunCli("--scenario " + path + " --planner social_force --out " + dir + "/out", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("completed"), std::string::npos);
+  EXPECT_FALSE(ReadFile(dir + "/out/summary.json").empty());
+}
+
+TEST(CliTest, MalformedScenariosGiveOneLineErrors) {
+  const std::string dir = TempDir("bad");
+  struct Case {
+    std::string name, field;
+    std::function<std::string()> text;
+  };
+  const std::vector<Case> cases = {
+      {"syntax", "line", [] { return BaseScenario().dump().substr(0, 40); }},
+      {"missing_field", "goal",
+       [] {
+         json j = BaseScenario();
+         j["robots"][0].erase("goal");
+         return j.dump();
+       }},
+      {"wrong_type", "duration",
+       [] {
+         json j = BaseScenario();
+         j["duration"] = "long";
+         return j.dump();
+       }},
+      {"not_finite", "start",
+       [] {
+         std::string text = BaseScenario().dump();
+         const std::string from = "\"start\":[-5.0,";
+         const size_t at = text.find(from);
+         return at == std::string::npos ? text : text.replace(at, from.size(), "\"start\":[1e999,");
+       }},
+      {"unknown_role", "role",
+       [] {
+         json j = BaseScenario();
+         j["entities"][0]["role"] = "unicorn";
+         return j.dump();
+       }},
+      {"unknown_layout", "layout",
+       [] {
+         json j = BaseScenario();
+         j["layout"]["type"] = "maze";
+         return j.dump();
+       }},
+      {"goal_in_wall", "goal",
+       [] {
+         json j = BaseScenario();
+         j["robots"][0]["goal"] = {10.0, 0.0};  // on the arena's boundary wall
+         return j.dump();
+       }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = Write(dir, c.name + ".json", c.text());
+    const RunResult r = RunCli("--scenario " + path + " --out " + dir + "/out_" + c.name, dir);
+    ExpectBadInput(r, path, c.field);
+  }
+  const RunResult missing = RunCli("--scenario " + dir + "/nope.json --out " + dir + "/o", dir);
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos);
+}
+
+json SharpTurnPlan() {
+  json velocities = json::array();
+  for (int t = 0; t < 12; ++t) velocities.push_back(t < 6 ? json{1.0, 0.0} : json{0.0, 1.0});
+  return {{"schema", "sage-plan/1"}, {"dt", 0.4}, {"robots", {{{"velocities", velocities}}}}};
+}
+
+TEST(CliTest, PlanFileRunsOpenLoopAndReportsFeasibility) {
+  const std::string dir = TempDir("plan");
+  const std::string scenario = Write(dir, "scenario.json", BaseScenario().dump());
+  const std::string plan = Write(dir, "plan.json", SharpTurnPlan().dump());
+  const RunResult r =
+      RunCli("--scenario " + scenario + " --plan-file " + plan + " --duration 6 --out " + dir + "/o",
+          dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("INFEASIBLE"), std::string::npos) << r.out;
+  const json summary = json::parse(ReadFile(dir + "/o/summary.json"));
+  EXPECT_FALSE(summary["plan_check"][0]["planned_violations"]["feasible"].get<bool>());
+  EXPECT_EQ(summary["plan_check"][0]["steps"].size(), 12u);
+}
+
+TEST(CliTest, MalformedPlanFilesGiveOneLineErrors) {
+  const std::string dir = TempDir("badplan");
+  const std::string scenario = Write(dir, "scenario.json", BaseScenario().dump());
+  struct Case {
+    std::string name, field;
+    std::string text;
+  };
+  json short_plan = SharpTurnPlan();
+  short_plan["robots"][0]["velocities"].erase(11);
+  json wrong_type = SharpTurnPlan();
+  wrong_type["robots"][0]["velocities"][3] = "fast";
+  std::string not_finite = SharpTurnPlan().dump();
+  not_finite.replace(not_finite.find("[1.0,0.0]"), 9, "[1e999,0.0]");
+  json no_robots = SharpTurnPlan();
+  no_robots.erase("robots");
+  const std::vector<Case> cases = {
+      {"syntax", "syntax", "{\"robots\": ["},
+      {"short", "robots[0].velocities", short_plan.dump()},
+      {"wrong_type", "robots[0].velocities[3]", wrong_type.dump()},
+      {"not_finite", "robots[0].velocities[0][0]", not_finite},
+      {"no_robots", "robots", no_robots.dump()},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string plan = Write(dir, c.name + ".json", c.text);
+    const RunResult r =
+        RunCli("--scenario " + scenario + " --plan-file " + plan + " --out " + dir + "/o", dir);
+    ExpectBadInput(r, plan, c.field);
+  }
+}
+
+}  // namespace
+}  // namespace sage
