@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 
@@ -436,7 +435,30 @@ std::optional<EpisodeSplit> ParseEpisodeSplit(std::string_view name) {
 }
 
 std::string EpisodeJsonLine(const Scenario& scenario) {
-  return nlohmann::ordered_json::parse(ScenarioToJson(scenario)).dump();
+  // ScenarioToJson minus the whitespace between tokens (a parse and dump would cost as much as
+  // generating the episode).
+  const std::string pretty = ScenarioToJson(scenario);
+  std::string line;
+  line.reserve(pretty.size());
+  bool in_string = false, escaped = false;
+  for (const char c : pretty) {
+    if (in_string) {
+      line += c;
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+      line += c;
+    } else if (c != ' ' && c != '\n' && c != '\r' && c != '\t') {
+      line += c;
+    }
+  }
+  return line;
 }
 
 int DefaultEpisodeCount(EpisodeSplit split) { return split == EpisodeSplit::kTrain ? 8192 : 1024; }

@@ -8,6 +8,8 @@ namespace {
 
 // Below this speed an agent's heading is taken from its desired direction (m/s).
 constexpr double kHeadingSpeed = 0.05;
+// Pair forces below exp(-16) A (1e-7 A) are not computed.
+constexpr double kNegligibleExponent = -16.0;
 
 // Repulsion on an agent at offset `r` (length d, unit direction n) from an agent of parameters
 // `p` moving at `v`, with `radii` the sum of both radii. Circular for anticipation 0; otherwise
@@ -24,6 +26,10 @@ Eigen::Vector2d Repulsion(const Eigen::Vector2d& r, double d, const Eigen::Vecto
   if (anticipation > 0.0) {
     const Eigen::Vector2d step = anticipation * v;
     const double s = step.norm();
+    // b >= sqrt(d (d - s)): pairs whose force is below e^-16 A even at that bound are skipped,
+    // which spares most pairs of a crowd the ellipse (and keeps the call within budget).
+    const double lower = d > s ? std::sqrt(d * (d - s)) : 0.0;
+    if ((radii - lower) / p.agent_range < kNegligibleExponent) return Eigen::Vector2d::Zero();
     if (s > 1e-9) {
       const Eigen::Vector2d r2 = r - step;
       const double d2 = r2.norm();

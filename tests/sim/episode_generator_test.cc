@@ -41,6 +41,23 @@ TEST(EpisodeGenerator, SameSeedGivesIdenticalEpisodesAndOtherSeedsDiffer) {
   EXPECT_NE(generator.EpisodeSeed(0), generator.EpisodeSeed(1));
 }
 
+// One line of JSON per episode, byte-identical for the same seed, read back to the same scenario.
+TEST(EpisodeGenerator, JsonLinesAreCompactAndRoundTrip) {
+  EpisodeConfig config;
+  config.set = EpisodeSet::kSocialGym;
+  config.seed = 12;
+  const EpisodeGenerator a(config), b(config);
+  for (uint64_t i = 0; i < 5; ++i) {
+    const Scenario s = a.Generate(i);
+    const std::string line = EpisodeJsonLine(s);
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    EXPECT_EQ(line, EpisodeJsonLine(b.Generate(i)));
+    const Scenario back = ParseScenario(line, "line " + std::to_string(i));
+    EXPECT_EQ(ScenarioToJson(back), ScenarioToJson(s));
+    EXPECT_EQ(back.entities.size(), s.entities.size());
+  }
+}
+
 TEST(EpisodeGenerator, LayoutsCycleThroughTheSet) {
   EpisodeConfig config;
   const EpisodeGenerator controlled(config);

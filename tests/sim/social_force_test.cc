@@ -257,13 +257,18 @@ TEST(SocialForce, SpeedIsCappedPerRole) {
 TEST(SocialForce, FarAgentsDoNotInteract) {
   const SocialForceModel model;
   const double cutoff = model.params().interaction_cutoff;
+  // A vehicle (B = 1 m) still pushes noticeably just inside the cutoff, nothing beyond it.
   SocialForceAgent a = Pedestrian({0, 0}, {0, 0}, {0, 0});
-  SocialForceAgent b = Pedestrian({cutoff + 0.01, 0}, {0, 0}, {cutoff + 0.01, 0});
-  const auto acc = model.Accelerations({a, b}, {});
-  EXPECT_EQ(acc[0], Eigen::Vector2d::Zero());
-  b.position.x() = cutoff - 0.01;
-  b.goal = b.position;
-  EXPECT_LT(model.Accelerations({a, b}, {})[0].x(), 0.0);
+  SocialForceAgent car = Pedestrian({cutoff + 0.01, 0}, {0, 0}, {cutoff + 0.01, 0});
+  car.role = Role::kSsaa;
+  car.radius = 2.41;
+  EXPECT_EQ(model.Accelerations({a, car}, {})[0], Eigen::Vector2d::Zero());
+  car.position.x() = cutoff - 0.01;
+  car.goal = car.position;
+  EXPECT_LT(model.Accelerations({a, car}, {})[0].x(), -1e-3);
+  // Negligible forces (below exp(-16) A) are dropped: a pedestrian 7 m away exerts nothing.
+  SocialForceAgent far = Pedestrian({7.0, 0}, {0, 0}, {7.0, 0});
+  EXPECT_EQ(model.Accelerations({a, far}, {})[0], Eigen::Vector2d::Zero());
 }
 
 TEST(SocialForce, StopAtGoalComesToRestOnTheGoal) {
