@@ -1,0 +1,156 @@
+#include "sage_core/model/denoiser.h"
+
+#include <cmath>
+
+#include "sage_core/model/attention.h"
+#include "sage_core/observation.h"
+
+namespace sage {
+namespace {
+
+torch::nn::LayerNorm Norm(int64_t d) {
+  return torch::nn::LayerNorm(torch::nn::LayerNormOptions({d}));
+}
+
+torch::Tensor RepeatRows(const torch::Tensor& t, int64_t times) {
+  std::vector<int64_t> reps(t.dim(), 1);
+  reps[0] = times;
+  return t.repeat(reps);
+}
+
+}  // namespace
+
+DenoiserContext DenoiserContext::Repeat(int64_t times) const {
+  DenoiserContext out;
+  for (const auto& k : keys) out.keys.push_back(RepeatRows(k, times));
+  for (const auto& v : values) out.values.push_back(RepeatRows(v, times));
+  out.context_bias = RepeatRows(context_bias, times);
+  out.own_tokens = RepeatRows(own_tokens, times);
+  out.agent_role = RepeatRows(agent_role, times);
+  out.agent_bias = RepeatRows(agent_bias, times);
+  return out;
+}
+
+DenoiserLayerImpl::DenoiserLayerImpl(const DenoiserConfig& config, int64_t context_dim)
+    : d_(config.d), heads_(config.heads), head_dim_(config.d / config.heads) {
+  norm_time_ = register_module("norm_time", Norm(d_));
+  norm_agent_ = register_module("norm_agent", Norm(d_));
+  norm_cross_ = register_module("norm_cross", Norm(d_));
+  norm_ffn_ = register_module("norm_ffn", Norm(d_));
+  qkv_time_ = register_module("qkv_time", torch::nn::Linear(d_, 3 * d_));
+  out_time_ = register_module("out_time", torch::nn::Linear(d_, d_));
+  qkv_agent_ = register_module("qkv_agent", torch::nn::Linear(d_, 3 * d_));
+  out_agent_ = register_module("out_agent", torch::nn::Linear(d_, d_));
+  q_cross_ = register_module("q_cross", torch::nn::Linear(d_, d_));
+  kv_cross_ = register_module("kv_cross", torch::nn::Linear(context_dim, 2 * d_));
+  out_cross_ = register_module("out_cross", torch::nn::Linear(d_, d_));
+  ffn_ = register_module(
+      "ffn", torch::nn::Sequential(torch::nn::Linear(d_, config.ffn_mult * d_), torch::nn::GELU(),
+                                   torch::nn::Linear(config.ffn_mult * d_, d_)));
+}
+
+std::pair<torch::Tensor, torch::Tensor> DenoiserLayerImpl::ContextKeysValues(
+    const torch::Tensor& tokens) {
+  const int64_t N = tokens.size(0), M = tokens.size(1);
+  const torch::Tensor kv = kv_cross_->forward(tokens).view({N, M, 2, heads_, head_dim_});
+  return {kv.select(2, 0).permute({0, 2, 1, 3}).contiguous(),
+          kv.select(2, 1).permute({0, 2, 1, 3}).contiguous()};
+}
+
+torch::Tensor DenoiserLayerImpl::forward(const torch::Tensor& x_in,
+                                         const torch::Tensor& context_keys,
+                                         const torch::Tensor& context_values,
+                                         const DenoiserContext& context) {
+  const int64_t N = x_in.size(0), A = x_in.size(1), T = x_in.size(2);
+  const int64_t H = heads_, dh = head_dim_;
+  const double scale = 1.0 / std::sqrt(static_cast<double>(dh));
+  torch::Tensor x = x_in;
+
+  {  // Temporal self-attention within each agent's sequence.
+    const torch::Tensor qkv = qkv_time_(norm_time_(x)).view({N, A, T, 3, H, dh});
+    const torch::Tensor q = qkv.select(3, 0).permute({0, 1, 3, 2, 4}) * scale;  // [N,A,H,T,dh]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 1, 3, 4, 2});          // [N,A,H,dh,T]
+    const torch::Tensor v = qkv.select(3, 2).permute({0, 1, 3, 2, 4});
+    const torch::Tensor p = torch::softmax(torch::matmul(q, k), -1);
+    const torch::Tensor o = torch::matmul(p, v).permute({0, 1, 3, 2, 4}).reshape({N, A, T, d_});
+    x = x + out_time_(o);
+  }
+  {  // Agent-wise attention across agents at the same step; padded agents are no keys.
+    const torch::Tensor qkv = qkv_agent_(norm_agent_(x)).view({N, A, T, 3, H, dh});
+    const torch::Tensor q = qkv.select(3, 0).permute({0, 2, 3, 1, 4}) * scale;  // [N,T,H,A,dh]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 2, 3, 4, 1});          // [N,T,H,dh,A]
+    const torch::Tensor v = qkv.select(3, 2).permute({0, 2, 3, 1, 4});
+    const torch::Tensor p = torch::softmax(torch::matmul(q, k) + context.agent_bias, -1);
+    const torch::Tensor o = torch::matmul(p, v).permute({0, 3, 1, 2, 4}).reshape({N, A, T, d_});
+    x = x + out_agent_(o);
+  }
+  {  // Cross-attention of every token to the context tokens C_ctx.
+    const torch::Tensor q =
+        (q_cross_(norm_cross_(x)) * scale).view({N, A * T, H, dh}).permute({0, 2, 1, 3});
+    const torch::Tensor p =
+        torch::softmax(torch::matmul(q, context_keys.transpose(-1, -2)) + context.context_bias, -1);
+    const torch::Tensor o =
+        torch::matmul(p, context_values).permute({0, 2, 1, 3}).reshape({N, A, T, d_});
+    x = x + out_cross_(o);
+  }
+  return x + ffn_->forward(norm_ffn_(x));
+}
+
+DenoiserImpl::DenoiserImpl(const DenoiserConfig& config, int64_t context_dim) : config_(config) {
+  const int64_t d = config.d;
+  input_ = register_module("input", torch::nn::Linear(2, d));
+  own_context_ = register_module("own_context", torch::nn::Linear(context_dim, d));
+  step_embedding_ = register_module("step_embedding", torch::nn::Embedding(kPredSteps, d));
+  role_embedding_ = register_module("role_embedding", torch::nn::Embedding(kNumRoles, d));
+  level_mlp_ = register_module("level_mlp",
+                               torch::nn::Sequential(torch::nn::Linear(config.level_embed, d),
+                                                     torch::nn::GELU(), torch::nn::Linear(d, d)));
+  for (int l = 0; l < config.layers; ++l) {
+    layers_.push_back(
+        register_module("layer" + std::to_string(l), DenoiserLayer(config, context_dim)));
+  }
+  final_norm_ = register_module("final_norm", Norm(d));
+  output_ = register_module("output", torch::nn::Linear(d, 2));
+}
+
+DenoiserContext DenoiserImpl::Prepare(const EncodedScene& encoded, const torch::Tensor& agent_role,
+                                      const torch::Tensor& agent_mask) {
+  const int64_t N = encoded.tokens.size(0), M = encoded.tokens.size(1), A = agent_role.size(1);
+  DenoiserContext c;
+  for (DenoiserLayer& layer : layers_) {
+    auto [k, v] = layer->ContextKeysValues(encoded.tokens);
+    c.keys.push_back(k);
+    c.values.push_back(v);
+  }
+  c.context_bias = MaskBias(encoded.mask).view({N, 1, 1, M});
+  c.own_tokens = own_context_->forward(encoded.tokens.narrow(1, 0, A));
+  c.agent_role = agent_role;
+  c.agent_bias = MaskBias(agent_mask).view({N, 1, 1, 1, A});
+  return c;
+}
+
+torch::Tensor DenoiserImpl::LevelFeatures(const torch::Tensor& level) const {
+  const int64_t half = config_.level_embed / 2;
+  const auto options = torch::TensorOptions().dtype(torch::kFloat32).device(level.device());
+  const torch::Tensor freqs =
+      torch::exp(torch::arange(half, options) * (-std::log(10000.0) / static_cast<double>(half)));
+  const torch::Tensor args = level.to(torch::kFloat32).unsqueeze(1) * freqs.unsqueeze(0);
+  return torch::cat({torch::sin(args), torch::cos(args)}, 1);
+}
+
+torch::Tensor DenoiserImpl::forward(const torch::Tensor& x, const torch::Tensor& level,
+                                    const DenoiserContext& context) {
+  ++forward_calls_;
+  const int64_t N = x.size(0), T = x.size(2), d = config_.d;
+  const torch::Tensor steps =
+      torch::arange(T, torch::TensorOptions().dtype(torch::kInt64).device(x.device()));
+  torch::Tensor h = input_(x) + step_embedding_(steps).view({1, 1, T, d}) +
+                    (role_embedding_(context.agent_role) + context.own_tokens).unsqueeze(2) +
+                    level_mlp_->forward(LevelFeatures(level)).view({N, 1, 1, d});
+  for (size_t l = 0; l < layers_.size(); ++l) {
+    h = layers_[l]->forward(h, context.keys[l], context.values[l], context);
+  }
+  return output_(final_norm_(h));
+}
+
+}  // namespace sage

@@ -1,0 +1,59 @@
+// SAGE behind the project's one planner interface: a checkpointed model, N_samp guided (or
+// unguided) joint samples per observation, entity predictions for every observed entity, the
+// energy of every sample, and the lowest-energy sample chosen for execution.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sage_core/guidance/guidance.h"
+#include "sage_core/model/sage_model.h"
+#include "sage_core/planner.h"
+
+namespace sage {
+
+struct SagePlannerConfig {
+  std::string checkpoint;         // path of a SAGE checkpoint
+  bool guided = true;             // Phase 3 guidance at every reverse step
+  bool compute_unguided = false;  // also sample unguided (same seed) into unguided_robot_samples
+  int num_samples = 20;
+  int stride = 10;
+  bool two_stage = false;
+  GuidanceConfig guidance;  // lambda, clip norms, speed cap, energy weights and switches
+  // Take w_R2R from the observation's safety profile (1.5 sim, 1.0 SDD) instead of
+  // guidance.weights.w_r2r.
+  bool w_r2r_from_profile = true;
+  // Seeds: "per_call" uses Plan's seed (the harness passes a fresh one per replanning), "fixed"
+  // uses fixed_seed for every call.
+  std::string seed_mode = "per_call";
+  uint64_t fixed_seed = 0;
+  std::string name;  // empty: "SAGE", "SAGE-unguided", "SAGE-two-stage", ...
+};
+
+nlohmann::json ToJson(const SagePlannerConfig& config);
+SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what);
+
+class SagePlanner : public Planner {
+ public:
+  // Loads config.checkpoint (ModelError naming the file on any problem).
+  explicit SagePlanner(SagePlannerConfig config);
+  // Uses an in-memory model (tests, benchmarks); config.checkpoint is only reported.
+  SagePlanner(SagePlannerConfig config, SageModel model);
+
+  std::string Name() const override;
+  // robot_samples [N_samp][R] and entity_samples [N_samp][E] in world-frame m/s: perceived
+  // entities as sampled by the model, the others extrapolated at constant velocity (last
+  // observed step, zero when it is not observed). sample_energy: J of each sample with its own
+  // predicted perceived entities. chosen: the lowest-energy sample.
+  PlanSet Plan(const Observation& observation, uint64_t seed) override;
+
+  const SagePlannerConfig& config() const { return config_; }
+  SageModel& model() { return model_; }
+
+ private:
+  SagePlannerConfig config_;
+  SageModel model_{nullptr};
+};
+
+}  // namespace sage
