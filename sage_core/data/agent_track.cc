@@ -22,15 +22,13 @@ int AgentTrack::RunEndingAt(int step) const {
 }
 
 std::size_t AgentTrack::NumSamples() const {
-  return static_cast<std::size_t>(
-      std::count(present.begin(), present.end(), true));
+  return static_cast<std::size_t>(std::count(present.begin(), present.end(), true));
 }
 
 AgentTrack MakeAgentTrack(int id, const std::vector<int>& steps,
                           const std::vector<Eigen::Vector2d>& positions) {
   if (steps.size() != positions.size()) {
-    throw std::invalid_argument(
-        "MakeAgentTrack: steps and positions differ in length");
+    throw std::invalid_argument("MakeAgentTrack: steps and positions differ in length");
   }
   AgentTrack track;
   track.id = id;
@@ -42,16 +40,14 @@ AgentTrack MakeAgentTrack(int id, const std::vector<int>& steps,
   track.run_length.assign(span, 0);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     if (i > 0 && steps[i] <= steps[i - 1]) {
-      throw std::invalid_argument(
-          "MakeAgentTrack: steps must increase strictly");
+      throw std::invalid_argument("MakeAgentTrack: steps must increase strictly");
     }
     const int k = steps[i] - track.first_step;
     track.positions[k] = positions[i];
     track.present[k] = true;
   }
   for (int k = 0; k < span; ++k) {
-    track.run_length[k] =
-        track.present[k] ? (k > 0 ? track.run_length[k - 1] : 0) + 1 : 0;
+    track.run_length[k] = track.present[k] ? (k > 0 ? track.run_length[k - 1] : 0) + 1 : 0;
   }
   return track;
 }

@@ -7,8 +7,7 @@
 namespace sage {
 
 void ByteWriter::Unsigned(std::uint64_t v, int count) {
-  for (int i = 0; i < count; ++i)
-    bytes_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  for (int i = 0; i < count; ++i) bytes_.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
 
 void ByteWriter::F64(double v) {
@@ -30,17 +29,13 @@ void ByteReader::Need(std::size_t n) const {
   }
 }
 
-void ByteReader::Fail(const std::string& problem) const {
-  throw DataError(what_ + ": " + problem);
-}
+void ByteReader::Fail(const std::string& problem) const { throw DataError(what_ + ": " + problem); }
 
 std::uint64_t ByteReader::Unsigned(int count) {
   Need(static_cast<std::size_t>(count));
   std::uint64_t v = 0;
   for (int i = 0; i < count; ++i) {
-    v |= static_cast<std::uint64_t>(
-             static_cast<unsigned char>(bytes_[offset_ + i]))
-         << (8 * i);
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes_[offset_ + i])) << (8 * i);
   }
   offset_ += static_cast<std::size_t>(count);
   return v;
@@ -70,8 +65,7 @@ std::string_view ByteReader::Raw(std::size_t n) {
 std::uint32_t ByteReader::Count(std::uint32_t limit, const char* name) {
   const std::uint32_t n = U32();
   if (n > limit) {
-    Fail(std::string(name) + " count " + std::to_string(n) + " exceeds " +
-         std::to_string(limit));
+    Fail(std::string(name) + " count " + std::to_string(n) + " exceeds " + std::to_string(limit));
   }
   return n;
 }

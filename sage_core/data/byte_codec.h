@@ -39,8 +39,7 @@ class ByteWriter {
 // than it needs.
 class ByteReader {
  public:
-  ByteReader(std::string_view bytes, std::string what)
-      : bytes_(bytes), what_(std::move(what)) {}
+  ByteReader(std::string_view bytes, std::string what) : bytes_(bytes), what_(std::move(what)) {}
 
   std::uint8_t U8();
   std::uint16_t U16() { return static_cast<std::uint16_t>(Unsigned(2)); }

@@ -15,10 +15,8 @@ class DataError : public std::runtime_error {
 };
 
 // "<file>:<line>: <what>" -- the message of an error in one data row.
-std::string RowErrorMessage(const std::string& file, std::size_t line,
-                            const std::string& what);
+std::string RowErrorMessage(const std::string& file, std::size_t line, const std::string& what);
 
-[[noreturn]] void ThrowRowError(const std::string& file, std::size_t line,
-                                const std::string& what);
+[[noreturn]] void ThrowRowError(const std::string& file, std::size_t line, const std::string& what);
 
 }  // namespace sage

@@ -28,8 +28,7 @@ std::string_view IndexSourceOf(SddProtocol protocol) {
 
 }  // namespace
 
-DatasetFiles ListDatasetFiles(const DatasetSpec& spec,
-                              const std::string& data_root) {
+DatasetFiles ListDatasetFiles(const DatasetSpec& spec, const std::string& data_root) {
   ValidateSpec(spec);
   DatasetFiles files;
   if (spec.family == DatasetFamily::kEthUcy) {
@@ -37,17 +36,14 @@ DatasetFiles ListDatasetFiles(const DatasetSpec& spec,
     const fs::path dir = fs::path(data_root) / folder;
     std::error_code error;
     if (!fs::is_directory(dir, error)) {
-      throw DataError(dir.string() + ": no such directory (ETH/UCY scene '" +
-                      spec.scene + "')");
+      throw DataError(dir.string() + ": no such directory (ETH/UCY scene '" + spec.scene + "')");
     }
     for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
       if (entry.is_regular_file() && entry.path().extension() == ".txt") {
-        files.recordings.push_back(folder + "/" +
-                                   entry.path().filename().string());
+        files.recordings.push_back(folder + "/" + entry.path().filename().string());
       }
     }
-    if (files.recordings.empty())
-      throw DataError(dir.string() + ": no .txt files");
+    if (files.recordings.empty()) throw DataError(dir.string() + ": no .txt files");
     std::sort(files.recordings.begin(), files.recordings.end());
     return files;
   }
@@ -55,18 +51,15 @@ DatasetFiles ListDatasetFiles(const DatasetSpec& spec,
   const std::string index_path = Join(data_root, kSddIndex);
   const std::string folder(SddProtocolFolder(spec.protocol));
   for (const SddIndexEntry& entry : ReadSddIndex(index_path)) {
-    if (entry.source != IndexSourceOf(spec.protocol) ||
-        entry.split != spec.split)
-      continue;
+    if (entry.source != IndexSourceOf(spec.protocol) || entry.split != spec.split) continue;
     if (entry.file.rfind(folder + "/", 0) != 0) {
-      throw DataError(index_path + ": file " + entry.file + " of source " +
-                      entry.source + " is not under " + folder + "/");
+      throw DataError(index_path + ": file " + entry.file + " of source " + entry.source +
+                      " is not under " + folder + "/");
     }
     files.recordings.push_back("sdd/" + entry.file);
   }
   if (files.recordings.empty()) {
-    throw DataError(index_path + ": no " +
-                    std::string(IndexSourceOf(spec.protocol)) +
+    throw DataError(index_path + ": no " + std::string(IndexSourceOf(spec.protocol)) +
                     " files in split " + spec.split);
   }
   std::sort(files.recordings.begin(), files.recordings.end());
@@ -74,8 +67,7 @@ DatasetFiles ListDatasetFiles(const DatasetSpec& spec,
   return files;
 }
 
-std::vector<Recording> LoadRecordings(const DatasetSpec& spec,
-                                      const std::string& data_root) {
+std::vector<Recording> LoadRecordings(const DatasetSpec& spec, const std::string& data_root) {
   const DatasetFiles files = ListDatasetFiles(spec, data_root);
   std::vector<Recording> recordings;
   if (spec.family == DatasetFamily::kEthUcy) {
@@ -87,14 +79,12 @@ std::vector<Recording> LoadRecordings(const DatasetSpec& spec,
   }
   const SddBoxSizes boxes = SddBoxSizes::Load(Join(data_root, kSddBoxSizes));
   for (const std::string& file : files.recordings) {
-    recordings.push_back(
-        LoadSddRecording(Join(data_root, file), file, spec.protocol, boxes));
+    recordings.push_back(LoadSddRecording(Join(data_root, file), file, spec.protocol, boxes));
   }
   return recordings;
 }
 
-std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec,
-                                      const std::string& data_root) {
+std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root) {
   const WindowOptions options = WindowOptionsFor(spec);
   std::vector<SceneWindow> windows;
   for (const Recording& recording : LoadRecordings(spec, data_root)) {

@@ -14,25 +14,21 @@ namespace sage {
 
 struct DatasetFiles {
   std::vector<std::string> recordings;  // relative to the data root, sorted
-  std::vector<std::string>
-      auxiliary;  // other files the windows depend on (SDD index, boxes)
+  std::vector<std::string> auxiliary;   // other files the windows depend on (SDD index, boxes)
 };
 
 // ETH/UCY: every *.txt in eth_ucy/<scene>/<split>/. SDD: the rows of
 // sdd/index.csv with the protocol's source and the split, plus sdd/index.csv
 // and sdd/from_raw/track_box_sizes.csv. Throws DataError naming a missing
 // folder or file.
-DatasetFiles ListDatasetFiles(const DatasetSpec& spec,
-                              const std::string& data_root);
+DatasetFiles ListDatasetFiles(const DatasetSpec& spec, const std::string& data_root);
 
 // Each recording file loaded (and given pseudo-roles for ETH/UCY), in
 // ListDatasetFiles order.
-std::vector<Recording> LoadRecordings(const DatasetSpec& spec,
-                                      const std::string& data_root);
+std::vector<Recording> LoadRecordings(const DatasetSpec& spec, const std::string& data_root);
 
 // All windows of the spec, recording after recording (BuildWindows order within
 // each).
-std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec,
-                                      const std::string& data_root);
+std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root);
 
 }  // namespace sage

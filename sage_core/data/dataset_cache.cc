@@ -1,6 +1,5 @@
 #include "sage_core/data/dataset_cache.h"
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 
@@ -14,13 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-std::string HashSourceFile(const std::string& data_root,
-                           const std::string& relative) {
+std::string HashSourceFile(const std::string& data_root, const std::string& relative) {
   const std::string path = (fs::path(data_root) / relative).string();
   try {
     return Sha256File(path);
@@ -31,14 +24,11 @@ std::string HashSourceFile(const std::string& data_root,
 
 }  // namespace
 
-std::string DatasetCacheKey(const DatasetSpec& spec,
-                            const std::string& data_root) {
+std::string DatasetCacheKey(const DatasetSpec& spec, const std::string& data_root) {
   const DatasetFiles files = ListDatasetFiles(spec, data_root);
-  std::string material = "sage-window-cache v" +
-                         std::to_string(kWindowCacheFormatVersion) + "\n" +
+  std::string material = "sage-window-cache v" + std::to_string(kWindowCacheFormatVersion) + "\n" +
                          CanonicalSpec(spec) + "\n";
-  for (const std::vector<std::string>* list :
-       {&files.recordings, &files.auxiliary}) {
+  for (const std::vector<std::string>* list : {&files.recordings, &files.auxiliary}) {
     for (const std::string& file : *list) {
       material += file + " " + HashSourceFile(data_root, file) + "\n";
     }
@@ -55,54 +45,46 @@ std::string ResolveCacheDir(const std::string& explicit_dir) {
 
 std::string DatasetCachePath(const DatasetSpec& spec, const std::string& key,
                              const std::string& cache_dir) {
-  const std::string middle =
-      spec.family == DatasetFamily::kEthUcy
-          ? "eth_ucy-" + spec.scene
-          : "sdd-" + std::string(SddProtocolName(spec.protocol));
-  return (fs::path(cache_dir) /
-          (middle + "-" + spec.split + "-" + key + ".sagewin"))
-      .string();
+  const std::string middle = spec.family == DatasetFamily::kEthUcy
+                                 ? "eth_ucy-" + spec.scene
+                                 : "sdd-" + std::string(SddProtocolName(spec.protocol));
+  return (fs::path(cache_dir) / (middle + "-" + spec.split + "-" + key + ".sagewin")).string();
 }
 
-LoadedDataset LoadOrBuildDataset(const DatasetSpec& spec,
-                                 const std::string& data_root,
+LoadedDataset LoadOrBuildDataset(const DatasetSpec& spec, const std::string& data_root,
                                  const CacheOptions& options) {
   LoadedDataset result;
   const std::string cache_dir = ResolveCacheDir(options.cache_dir);
-  auto start = std::chrono::steady_clock::now();
+  const Stopwatch hash_watch;
   result.key = DatasetCacheKey(spec, data_root);
-  result.hash_seconds = SecondsSince(start);
+  result.hash = hash_watch.Elapsed();
   result.cache_path = DatasetCachePath(spec, result.key, cache_dir);
 
   if (!options.force_rebuild) {
-    start = std::chrono::steady_clock::now();
+    const Stopwatch load_watch;
     CacheReadResult cached = ReadWindowCache(result.cache_path, result.key);
-    result.load_seconds = SecondsSince(start);
+    result.load = load_watch.Elapsed();
     if (cached.status == CacheReadResult::Status::kLoaded) {
       result.windows = std::move(cached.windows);
       result.from_cache = true;
       return result;
     }
     if (cached.status != CacheReadResult::Status::kMissing) {
-      result.warning =
-          "warning: rebuilding the window cache: " + cached.problem;
-      if (options.warnings != nullptr)
-        *options.warnings << result.warning << std::endl;
+      result.warning = "warning: rebuilding the window cache: " + cached.problem;
+      if (options.warnings != nullptr) *options.warnings << result.warning << std::endl;
     }
   }
 
-  start = std::chrono::steady_clock::now();
+  const Stopwatch build_watch;
   result.windows = BuildDataset(spec, data_root);
-  result.build_seconds = SecondsSince(start);
+  result.build = build_watch.Elapsed();
 
-  start = std::chrono::steady_clock::now();
+  const Stopwatch write_watch;
   std::error_code error;
   fs::create_directories(cache_dir, error);
-  if (error)
-    throw DataError(cache_dir +
-                    ": cannot create the cache directory: " + error.message());
+  if (error) throw DataError(cache_dir + ": cannot create the cache directory: " + error.message());
   WriteWindowCache(result.cache_path, result.key, result.windows);
-  result.write_seconds = SecondsSince(start);
+  result.write = write_watch.Elapsed();
   return result;
 }
 

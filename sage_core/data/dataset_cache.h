@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "sage_core/data/dataset_spec.h"
+#include "sage_core/data/phase_time.h"
 #include "sage_core/data/window.h"
 
 namespace sage {
 
 // SHA-256 over the format version, CanonicalSpec(spec) and, for every file of
 // ListDatasetFiles in order, its relative path and the SHA-256 of its bytes.
-std::string DatasetCacheKey(const DatasetSpec& spec,
-                            const std::string& data_root);
+std::string DatasetCacheKey(const DatasetSpec& spec, const std::string& data_root);
 
 // `explicit_dir` if not empty, else $SAGE_CACHE_DIR if set and not empty, else
 // ".cache/sage".
@@ -29,30 +29,25 @@ struct LoadedDataset {
   std::vector<SceneWindow> windows;
   std::string key;
   std::string cache_path;
-  bool from_cache =
-      false;            // true: loaded; false: built (and the cache written)
-  std::string warning;  // one line when a corrupt or stale cache was replaced
-  double hash_seconds =
-      0.0;  // computing the key (reading the source files' bytes)
-  double load_seconds =
-      0.0;  // reading the cache (whether or not it was usable)
-  double build_seconds = 0.0;  // parsing and windowing, when built
-  double write_seconds = 0.0;  // writing the cache, when built
+  bool from_cache = false;  // true: loaded; false: built (and the cache written)
+  std::string warning;      // one line when a corrupt or stale cache was replaced
+  PhaseTime hash;           // computing the key (reading the source files' bytes)
+  PhaseTime load;           // reading the cache (whether or not it was usable)
+  PhaseTime build;          // parsing and windowing, when built
+  PhaseTime write;          // writing the cache, when built
 };
 
 struct CacheOptions {
-  std::string cache_dir;       // resolved with ResolveCacheDir
-  bool force_rebuild = false;  // ignore an existing cache and write a fresh one
-  std::ostream* warnings =
-      nullptr;  // where the one-line warning goes (besides the result)
+  std::string cache_dir;             // resolved with ResolveCacheDir
+  bool force_rebuild = false;        // ignore an existing cache and write a fresh one
+  std::ostream* warnings = nullptr;  // where the one-line warning goes (besides the result)
 };
 
 // Returns the cached windows when a cache with the spec's key is intact,
 // otherwise builds the dataset and writes the cache (creating the directory). A
 // corrupt cache is rebuilt with a warning, never trusted. Throws DataError for
 // bad input data or an unwritable cache.
-LoadedDataset LoadOrBuildDataset(const DatasetSpec& spec,
-                                 const std::string& data_root,
+LoadedDataset LoadOrBuildDataset(const DatasetSpec& spec, const std::string& data_root,
                                  const CacheOptions& options);
 
 }  // namespace sage

@@ -16,24 +16,20 @@ enum class DatasetFamily { kEthUcy, kSdd };
 
 struct DatasetSpec {
   DatasetFamily family = DatasetFamily::kEthUcy;
-  std::string scene;  // ETH/UCY scene folder: eth, hotel, univ, zara1, zara2
+  std::string scene;                         // ETH/UCY scene folder: eth, hotel, univ, zara1, zara2
   SddProtocol protocol = SddProtocol::kRaw;  // SDD only
   std::string split = "train";               // train, val, test
-  PseudoRoleStrategy roles =
-      PseudoRoleStrategy::kSpeedThreshold;  // ETH/UCY only (SDD: labels)
-  int num_robots = 1;  // N_r (multi-robot proxy windows when > 1)
-  int max_entities =
-      -1;  // -1: the dataset's default, 8 ETH/UCY and 12 SDD (SPEC section 2)
-  double entity_range =
-      0.0;         // > 0: entities only within this distance of a robot
-  int stride = 1;  // t0 stride in steps
+  PseudoRoleStrategy roles = PseudoRoleStrategy::kSpeedThreshold;  // ETH/UCY only (SDD: labels)
+  int num_robots = 1;         // N_r (multi-robot proxy windows when > 1)
+  int max_entities = -1;      // -1: the dataset's default, 8 ETH/UCY and 12 SDD (SPEC section 2)
+  double entity_range = 0.0;  // > 0: entities only within this distance of a robot
+  int stride = 1;             // t0 stride in steps
 };
 
 // "eth_ucy/<scene>/<split>" or "sdd/<raw|multiclass>/<split>"; the other fields
 // keep their defaults. Throws DataError with a one-line reason.
 DatasetSpec ParseDatasetSource(std::string_view source);
-std::string SourceName(
-    const DatasetSpec& spec);  // the inverse of ParseDatasetSource
+std::string SourceName(const DatasetSpec& spec);  // the inverse of ParseDatasetSource
 
 // Throws DataError for an invalid field (split, N_r < 1, stride < 1,
 // max_entities < -1, ...).

@@ -19,14 +19,12 @@ std::vector<TrackPoint> ReadEthUcyRows(const std::string& path) {
   return rows;
 }
 
-Recording LoadEthUcyRecording(const std::string& path,
-                              const std::string& source) {
+Recording LoadEthUcyRecording(const std::string& path, const std::string& source) {
   Recording recording;
   recording.source = source;
   recording.frames_per_step = kEthUcyFramesPerStep;
   for (const TrackSeries& series : GroupByTrack(path, ReadEthUcyRows(path))) {
-    recording.tracks.push_back(
-        SeriesToTrack(path, series, kEthUcyFramesPerStep));
+    recording.tracks.push_back(SeriesToTrack(path, series, kEthUcyFramesPerStep));
   }
   return recording;
 }

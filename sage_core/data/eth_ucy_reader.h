@@ -21,7 +21,6 @@ std::vector<TrackPoint> ReadEthUcyRows(const std::string& path);
 // The file as a recording: point agents (geometry zero), no roles (pseudo-roles
 // come later), frames on the 10-frame grid. `source` is the name recorded in
 // the windows.
-Recording LoadEthUcyRecording(const std::string& path,
-                              const std::string& source);
+Recording LoadEthUcyRecording(const std::string& path, const std::string& source);
 
 }  // namespace sage

@@ -18,11 +18,9 @@ std::string_view PseudoRoleStrategyName(PseudoRoleStrategy strategy) {
   return "speed_threshold";
 }
 
-std::optional<PseudoRoleStrategy> ParsePseudoRoleStrategy(
-    std::string_view name) {
-  for (PseudoRoleStrategy s :
-       {PseudoRoleStrategy::kSpeedThreshold, PseudoRoleStrategy::kSpeedQuantile,
-        PseudoRoleStrategy::kAllPha}) {
+std::optional<PseudoRoleStrategy> ParsePseudoRoleStrategy(std::string_view name) {
+  for (PseudoRoleStrategy s : {PseudoRoleStrategy::kSpeedThreshold,
+                               PseudoRoleStrategy::kSpeedQuantile, PseudoRoleStrategy::kAllPha}) {
     if (PseudoRoleStrategyName(s) == name) return s;
   }
   return std::nullopt;
@@ -44,9 +42,8 @@ double Percentile(std::vector<double> values, double q) {
   return values[below] + fraction * (values[above] - values[below]);
 }
 
-std::vector<Role> RolesFromSpeedQuantiles(
-    const std::vector<std::optional<double>>& speeds,
-    const SpeedQuantiles& quantiles) {
+std::vector<Role> RolesFromSpeedQuantiles(const std::vector<std::optional<double>>& speeds,
+                                          const SpeedQuantiles& quantiles) {
   std::vector<double> known;
   for (const auto& s : speeds) {
     if (s) known.push_back(*s);
@@ -66,8 +63,7 @@ std::vector<Role> RolesFromSpeedQuantiles(
   return roles;
 }
 
-double MeanObservedSpeed(const History& history, const HistoryMask& valid,
-                         double dt) {
+double MeanObservedSpeed(const History& history, const HistoryMask& valid, double dt) {
   double sum = 0.0;
   int pairs = 0;
   for (int k = 1; k < kObsSteps; ++k) {
@@ -103,12 +99,9 @@ void AssignPseudoRoles(Recording& recording, PseudoRoleStrategy strategy,
       return;
     case PseudoRoleStrategy::kSpeedQuantile: {
       std::vector<std::optional<double>> speeds;
-      for (const AgentTrack& t : recording.tracks)
-        speeds.push_back(MeanTrackSpeed(t));
-      const std::vector<Role> roles =
-          RolesFromSpeedQuantiles(speeds, quantiles);
-      for (std::size_t i = 0; i < roles.size(); ++i)
-        recording.tracks[i].role = roles[i];
+      for (const AgentTrack& t : recording.tracks) speeds.push_back(MeanTrackSpeed(t));
+      const std::vector<Role> roles = RolesFromSpeedQuantiles(speeds, quantiles);
+      for (std::size_t i = 0; i < roles.size(); ++i) recording.tracks[i].role = roles[i];
       return;
     }
   }

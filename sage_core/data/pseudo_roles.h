@@ -15,13 +15,12 @@ namespace sage {
 enum class PseudoRoleStrategy {
   kSpeedThreshold,  // per window: mean speed over the agent's observed 8-step
                     // history
-  kSpeedQuantile,  // per recording: mean speed over the whole track against the
-                   // quantiles
-  kAllPha,         // every agent PHA
+  kSpeedQuantile,   // per recording: mean speed over the whole track against the
+                    // quantiles
+  kAllPha,          // every agent PHA
 };
 std::string_view PseudoRoleStrategyName(PseudoRoleStrategy strategy);
-std::optional<PseudoRoleStrategy> ParsePseudoRoleStrategy(
-    std::string_view name);
+std::optional<PseudoRoleStrategy> ParsePseudoRoleStrategy(std::string_view name);
 
 // speed_threshold: PHA below 2.0 m/s, HNAA from 2.0 to 4.0 m/s inclusive, SSAA
 // above 4.0 m/s. Walking is ~1.3 m/s and running rarely passes 2 m/s over 2.8
@@ -47,19 +46,16 @@ double Percentile(std::vector<double> values, double q);
 
 // One role per speed; nullopt speeds (tracks with no two consecutive samples)
 // are PHA and take no part in the percentiles.
-std::vector<Role> RolesFromSpeedQuantiles(
-    const std::vector<std::optional<double>>& speeds,
-    const SpeedQuantiles& quantiles);
+std::vector<Role> RolesFromSpeedQuantiles(const std::vector<std::optional<double>>& speeds,
+                                          const SpeedQuantiles& quantiles);
 
 // Mean of |p_k - p_{k-1}| / dt over consecutive valid history steps; 0 if there
 // is no such pair.
-double MeanObservedSpeed(const History& history, const HistoryMask& valid,
-                         double dt = kStepDt);
+double MeanObservedSpeed(const History& history, const HistoryMask& valid, double dt = kStepDt);
 
 // Mean step speed over the whole track (consecutive recorded steps only);
 // nullopt if none.
-std::optional<double> MeanTrackSpeed(const AgentTrack& track,
-                                     double dt = kStepDt);
+std::optional<double> MeanTrackSpeed(const AgentTrack& track, double dt = kStepDt);
 
 // speed_quantile and all_pha set every track's role; speed_threshold leaves
 // roles unset, which makes the window builder apply RoleFromMeanSpeed to each

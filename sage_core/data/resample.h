@@ -12,7 +12,6 @@ namespace sage {
 // (or on a sample). A value on a sample is copied; one between samples a and b
 // is p_a + (f - f_a) / (f_b - f_a) (p_b - p_a). Lines of the result are 0 (they
 // are not rows of the file).
-TrackSeries ResampleSeries(const TrackSeries& series, double target_step,
-                           double max_gap);
+TrackSeries ResampleSeries(const TrackSeries& series, double target_step, double max_gap);
 
 }  // namespace sage

@@ -6,8 +6,8 @@
 
 namespace sage {
 
-std::vector<std::vector<int>> ChooseRobotGroups(
-    const std::vector<Eigen::Vector2d>& positions, int group_size) {
+std::vector<std::vector<int>> ChooseRobotGroups(const std::vector<Eigen::Vector2d>& positions,
+                                                int group_size) {
   std::vector<std::vector<int>> groups;
   const int n = static_cast<int>(positions.size());
   if (group_size < 1 || n < group_size) return groups;

@@ -13,7 +13,7 @@ namespace sage {
 // earlier one is skipped. Each group is returned as ascending indices, in the
 // order of their seeds. Nothing if there are fewer than group_size candidates
 // (or group_size < 1).
-std::vector<std::vector<int>> ChooseRobotGroups(
-    const std::vector<Eigen::Vector2d>& positions, int group_size);
+std::vector<std::vector<int>> ChooseRobotGroups(const std::vector<Eigen::Vector2d>& positions,
+                                                int group_size);
 
 }  // namespace sage

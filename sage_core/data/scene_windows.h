@@ -16,14 +16,11 @@ namespace sage {
 inline constexpr int kWindowSteps = kObsSteps + kPredSteps;
 
 struct WindowOptions {
-  SafetyProfile profile;  // Observation::profile of every window
-  int num_robots =
-      1;  // N_r: 1, or a multi-robot proxy window (ChooseRobotGroups)
-  int max_entities =
-      8;  // nearest agents kept (8 ETH/UCY, 12 SDD); 0 keeps none
-  double entity_range =
-      0.0;         // > 0: only agents within this distance of some robot at t0
-  int stride = 1;  // t0 = first possible t0 + k * stride
+  SafetyProfile profile;             // Observation::profile of every window
+  int num_robots = 1;                // N_r: 1, or a multi-robot proxy window (ChooseRobotGroups)
+  int max_entities = 8;              // nearest agents kept (8 ETH/UCY, 12 SDD); 0 keeps none
+  double entity_range = 0.0;         // > 0: only agents within this distance of some robot at t0
+  int stride = 1;                    // t0 = first possible t0 + k * stride
   SpeedThresholds speed_thresholds;  // roles of tracks without one
                                      // (speed_threshold strategy)
 };
@@ -42,14 +39,12 @@ std::vector<int> EligibleRobots(const Recording& recording, int t0);
 // that run; a future step not recorded is masked false and holds the last
 // position before it. Roles: the track's role, or RoleFromMeanSpeed of the
 // observed history when it has none.
-SceneWindow AssembleWindow(const Recording& recording, int t0,
-                           const std::vector<int>& robots,
+SceneWindow AssembleWindow(const Recording& recording, int t0, const std::vector<int>& robots,
                            const WindowOptions& options);
 
 // Every window of the recording: t0 ascending; per t0 one window per eligible
 // agent (ascending id) when num_robots == 1, else one per group of
 // ChooseRobotGroups over the eligible agents.
-std::vector<SceneWindow> BuildWindows(const Recording& recording,
-                                      const WindowOptions& options);
+std::vector<SceneWindow> BuildWindows(const Recording& recording, const WindowOptions& options);
 
 }  // namespace sage

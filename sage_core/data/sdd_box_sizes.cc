@@ -10,16 +10,14 @@
 namespace sage {
 
 Eigen::Vector2d GeometryFromBoxPx(const Eigen::Vector2d& wh) {
-  return Eigen::Vector2d(std::max(wh.x(), wh.y()), std::min(wh.x(), wh.y())) /
-         kSddPixelsPerUnit;
+  return Eigen::Vector2d(std::max(wh.x(), wh.y()), std::min(wh.x(), wh.y())) / kSddPixelsPerUnit;
 }
 
 SddBoxSizes SddBoxSizes::Load(const std::string& path) {
   TextTable table(path, TextTable::Separator::kComma);
-  if (!table.Next())
-    throw DataError(path + ": empty file, expected a header row");
-  const std::vector<std::size_t> col = table.HeaderColumns(
-      {"scene", "video", "track_id", "median_w_px", "median_h_px"});
+  if (!table.Next()) throw DataError(path + ": empty file, expected a header row");
+  const std::vector<std::size_t> col =
+      table.HeaderColumns({"scene", "video", "track_id", "median_w_px", "median_h_px"});
   const std::size_t header_fields = table.size();
   SddBoxSizes boxes;
   while (table.Next()) {
@@ -30,31 +28,26 @@ SddBoxSizes SddBoxSizes::Load(const std::string& path) {
     const Eigen::Vector2d wh(table.Number(col[3], "median_w_px"),
                              table.Number(col[4], "median_h_px"));
     if (wh.x() <= 0.0 || wh.y() <= 0.0) table.Fail("box size must be positive");
-    if (!boxes.sizes_.emplace(std::make_tuple(scene, video, track), wh)
-             .second) {
-      table.Fail("duplicate track " + scene + "/" + std::to_string(video) +
-                 "/" + std::to_string(track));
+    if (!boxes.sizes_.emplace(std::make_tuple(scene, video, track), wh).second) {
+      table.Fail("duplicate track " + scene + "/" + std::to_string(video) + "/" +
+                 std::to_string(track));
     }
   }
   return boxes;
 }
 
-std::optional<Eigen::Vector2d> SddBoxSizes::FindPx(const std::string& scene,
-                                                   int video,
+std::optional<Eigen::Vector2d> SddBoxSizes::FindPx(const std::string& scene, int video,
                                                    int track_id) const {
   const auto it = sizes_.find(std::make_tuple(scene, video, track_id));
   if (it == sizes_.end()) return std::nullopt;
   return it->second;
 }
 
-Eigen::Vector2d SddTrackGeometry(const SddBoxSizes& boxes,
-                                 const std::string& scene, int video,
+Eigen::Vector2d SddTrackGeometry(const SddBoxSizes& boxes, const std::string& scene, int video,
                                  int track_id, std::string_view label) {
-  if (const auto own = boxes.FindPx(scene, video, track_id))
-    return GeometryFromBoxPx(*own);
+  if (const auto own = boxes.FindPx(scene, video, track_id)) return GeometryFromBoxPx(*own);
   const auto median = SddLabelMedianBoxPx(label);
-  if (!median)
-    throw DataError("unknown SDD label '" + std::string(label) + "'");
+  if (!median) throw DataError("unknown SDD label '" + std::string(label) + "'");
   return GeometryFromBoxPx(*median);
 }
 

@@ -12,8 +12,7 @@
 
 namespace sage {
 
-inline constexpr double kSddPixelsPerUnit =
-    50.0;  // SPEC section 2: SDD pixels / 50
+inline constexpr double kSddPixelsPerUnit = 50.0;  // SPEC section 2: SDD pixels / 50
 
 // (length, width) in SAGE units of an axis-aligned box of (w, h) pixels: (max,
 // min) / 50. The boxes are not oriented, so the longer side is taken as the
@@ -28,8 +27,7 @@ class SddBoxSizes {
   static SddBoxSizes Load(const std::string& path);
 
   // Median (w, h) in pixels of a track, if the file lists it.
-  std::optional<Eigen::Vector2d> FindPx(const std::string& scene, int video,
-                                        int track_id) const;
+  std::optional<Eigen::Vector2d> FindPx(const std::string& scene, int video, int track_id) const;
   std::size_t size() const { return sizes_.size(); }
 
  private:
@@ -38,8 +36,7 @@ class SddBoxSizes {
 
 // Geometry of one SDD track: its own median box when listed, else its label's
 // median box. Throws DataError for an unknown label.
-Eigen::Vector2d SddTrackGeometry(const SddBoxSizes& boxes,
-                                 const std::string& scene, int video,
+Eigen::Vector2d SddTrackGeometry(const SddBoxSizes& boxes, const std::string& scene, int video,
                                  int track_id, std::string_view label);
 
 }  // namespace sage

@@ -12,8 +12,8 @@
 
 namespace sage {
 
-inline constexpr std::array<std::string_view, 6> kSddLabels = {
-    "Pedestrian", "Biker", "Skater", "Cart", "Car", "Bus"};
+inline constexpr std::array<std::string_view, 6> kSddLabels = {"Pedestrian", "Biker", "Skater",
+                                                               "Cart",       "Car",   "Bus"};
 
 // nullopt for anything but the six labels (exact spelling, as written in the
 // CSVs).

@@ -28,10 +28,8 @@ std::string_view SddProtocolFolder(SddProtocol protocol) {
 SddRows ReadSddRows(const std::string& path) {
   TextTable table(path, TextTable::Separator::kComma);
   if (!table.Next())
-    throw DataError(
-        path + ": empty file, expected the header frame,track_id,x,y,label");
-  const std::vector<std::string_view> header = {"frame", "track_id", "x", "y",
-                                                "label"};
+    throw DataError(path + ": empty file, expected the header frame,track_id,x,y,label");
+  const std::vector<std::string_view> header = {"frame", "track_id", "x", "y", "label"};
   bool header_ok = table.size() == header.size();
   for (std::size_t i = 0; header_ok && i < header.size(); ++i) {
     header_ok = table.Field(i) == header[i];
@@ -53,10 +51,8 @@ SddRows ReadSddRows(const std::string& path) {
     if (inserted) {
       label_line[p.track_id] = p.line;
     } else if (it->second != label) {
-      table.Fail("track " + std::to_string(p.track_id) +
-                 " changes label from '" + it->second + "' (line " +
-                 std::to_string(label_line[p.track_id]) + ") to '" + label +
-                 "'");
+      table.Fail("track " + std::to_string(p.track_id) + " changes label from '" + it->second +
+                 "' (line " + std::to_string(label_line[p.track_id]) + ") to '" + label + "'");
     }
     rows.points.push_back(p);
   }
@@ -73,8 +69,8 @@ SddVideo SddVideoOfFile(const std::string& path) {
   return SddVideo{match[1].str(), std::stoi(match[2].str())};
 }
 
-Recording LoadSddRecording(const std::string& path, const std::string& source,
-                           SddProtocol protocol, const SddBoxSizes& boxes) {
+Recording LoadSddRecording(const std::string& path, const std::string& source, SddProtocol protocol,
+                           const SddBoxSizes& boxes) {
   const SddVideo video = SddVideoOfFile(path);
   const SddRows rows = ReadSddRows(path);
   Recording recording;
@@ -85,20 +81,17 @@ Recording LoadSddRecording(const std::string& path, const std::string& source,
       for (std::size_t i = 0; i < series.frames.size(); ++i) {
         const double f = series.frames[i] / kSddMulticlassFrameStep;
         if (f != std::floor(f)) {
-          ThrowRowError(path, series.lines[i],
-                        "frame is not a multiple of 10 (3 fps release)");
+          ThrowRowError(path, series.lines[i], "frame is not a multiple of 10 (3 fps release)");
         }
       }
       series = ResampleSeries(series, kSddFramesPerStep, kSddMulticlassMaxGap);
-      if (series.frames.empty())
-        continue;  // too short to reach a 12-frame grid point
+      if (series.frames.empty()) continue;  // too short to reach a 12-frame grid point
     }
     for (Eigen::Vector2d& p : series.positions) p /= kSddPixelsPerUnit;
     AgentTrack track = SeriesToTrack(path, series, kSddFramesPerStep);
     track.label = rows.labels.at(series.id);
     track.role = RoleOfSddLabel(track.label);
-    track.geometry = SddTrackGeometry(boxes, video.scene, video.video,
-                                      series.id, track.label);
+    track.geometry = SddTrackGeometry(boxes, video.scene, video.video, series.id, track.label);
     recording.tracks.push_back(std::move(track));
   }
   return recording;

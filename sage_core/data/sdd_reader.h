@@ -22,14 +22,13 @@ inline constexpr double kSddMulticlassFrameStep = 10.0;  // the 3 fps release
 inline constexpr double kSddMulticlassMaxGap = 10.0;
 
 enum class SddProtocol {
-  kRaw,  // data/sdd/from_raw: the exact protocol (non-lost rows, 2.5 fps)
+  kRaw,         // data/sdd/from_raw: the exact protocol (non-lost rows, 2.5 fps)
   kMulticlass,  // data/sdd/from_multiclass_sgcn: all videos, 3 fps resampled
                 // to 2.5 fps
 };
 std::string_view SddProtocolName(SddProtocol protocol);  // "raw", "multiclass"
 std::optional<SddProtocol> ParseSddProtocol(std::string_view name);
-std::string_view SddProtocolFolder(
-    SddProtocol protocol);  // "from_raw", "from_multiclass_sgcn"
+std::string_view SddProtocolFolder(SddProtocol protocol);  // "from_raw", "from_multiclass_sgcn"
 
 struct SddRows {
   std::vector<TrackPoint> points;     // pixels, as in the file
@@ -53,7 +52,7 @@ SddVideo SddVideoOfFile(const std::string& path);
 // roles from labels, geometry from `boxes` (or label medians). Raw: frames must
 // be multiples of 12. Multiclass: frames must be multiples of 10 and are
 // resampled (ResampleSeries, max gap 10 frames).
-Recording LoadSddRecording(const std::string& path, const std::string& source,
-                           SddProtocol protocol, const SddBoxSizes& boxes);
+Recording LoadSddRecording(const std::string& path, const std::string& source, SddProtocol protocol,
+                           const SddBoxSizes& boxes);
 
 }  // namespace sage

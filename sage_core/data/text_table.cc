@@ -11,9 +11,7 @@
 namespace sage {
 namespace {
 
-bool IsBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
+bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
 std::string Quoted(std::string_view text) {
   constexpr std::size_t kMaxShown = 40;
@@ -32,8 +30,7 @@ bool ParseFiniteNumber(std::string_view text, double* value) {
   const char* end = begin + text.size();
   double parsed = 0.0;
   const auto [ptr, error] = std::from_chars(begin, end, parsed);
-  if (error != std::errc() || ptr != end || !std::isfinite(parsed))
-    return false;
+  if (error != std::errc() || ptr != end || !std::isfinite(parsed)) return false;
   *value = parsed;
   return true;
 }
@@ -74,8 +71,7 @@ bool TextTable::Next() {
       while (true) {
         const std::size_t comma = line.find(',', start);
         std::string_view field = line.substr(
-            start, comma == std::string_view::npos ? std::string_view::npos
-                                                   : comma - start);
+            start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
         while (!field.empty() && IsBlank(field.front())) field.remove_prefix(1);
         while (!field.empty() && IsBlank(field.back())) field.remove_suffix(1);
         fields_.push_back(field);
@@ -91,8 +87,8 @@ bool TextTable::Next() {
 
 void TextTable::ExpectFields(std::size_t count) const {
   if (fields_.size() < count) {
-    Fail("missing column: expected " + std::to_string(count) +
-         " columns, got " + std::to_string(fields_.size()));
+    Fail("missing column: expected " + std::to_string(count) + " columns, got " +
+         std::to_string(fields_.size()));
   }
   if (fields_.size() > count) {
     Fail("extra column: expected " + std::to_string(count) + " columns, got " +
@@ -120,8 +116,7 @@ long long TextTable::Integer(std::size_t i, std::string_view name) const {
 
 int TextTable::Int(std::size_t i, std::string_view name) const {
   const long long value = Integer(i, name);
-  if (value < INT_MIN || value > INT_MAX)
-    Fail(std::string(name) + " is out of range");
+  if (value < INT_MIN || value > INT_MAX) Fail(std::string(name) + " is out of range");
   return static_cast<int>(value);
 }
 
@@ -130,19 +125,15 @@ std::vector<std::size_t> TextTable::HeaderColumns(
   std::vector<std::size_t> columns;
   for (std::string_view name : names) {
     std::size_t found = fields_.size();
-    for (std::size_t i = 0; i < fields_.size() && found == fields_.size();
-         ++i) {
+    for (std::size_t i = 0; i < fields_.size() && found == fields_.size(); ++i) {
       if (fields_[i] == name) found = i;
     }
-    if (found == fields_.size())
-      Fail("header has no column '" + std::string(name) + "'");
+    if (found == fields_.size()) Fail("header has no column '" + std::string(name) + "'");
     columns.push_back(found);
   }
   return columns;
 }
 
-void TextTable::Fail(const std::string& what) const {
-  ThrowRowError(path_, line_number_, what);
-}
+void TextTable::Fail(const std::string& what) const { ThrowRowError(path_, line_number_, what); }
 
 }  // namespace sage

@@ -38,8 +38,7 @@ class TextTable {
   int Int(std::size_t i, std::string_view name) const;
   // On a header row: the index of each named column; throws naming a missing
   // one.
-  std::vector<std::size_t> HeaderColumns(
-      const std::vector<std::string_view>& names) const;
+  std::vector<std::size_t> HeaderColumns(const std::vector<std::string_view>& names) const;
 
   [[noreturn]] void Fail(const std::string& what) const;
 

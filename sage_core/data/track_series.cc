@@ -17,15 +17,12 @@ std::string FormatNumber(double value) {
 
 }  // namespace
 
-std::vector<TrackSeries> GroupByTrack(const std::string& file,
-                                      std::vector<TrackPoint> points) {
-  std::stable_sort(points.begin(), points.end(),
-                   [](const TrackPoint& a, const TrackPoint& b) {
-                     if (a.track_id != b.track_id)
-                       return a.track_id < b.track_id;
-                     if (a.frame != b.frame) return a.frame < b.frame;
-                     return a.line < b.line;
-                   });
+std::vector<TrackSeries> GroupByTrack(const std::string& file, std::vector<TrackPoint> points) {
+  std::stable_sort(points.begin(), points.end(), [](const TrackPoint& a, const TrackPoint& b) {
+    if (a.track_id != b.track_id) return a.track_id < b.track_id;
+    if (a.frame != b.frame) return a.frame < b.frame;
+    return a.line < b.line;
+  });
   std::vector<TrackSeries> series;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const TrackPoint& p = points[i];
@@ -34,9 +31,8 @@ std::vector<TrackSeries> GroupByTrack(const std::string& file,
       series.back().id = p.track_id;
     } else if (series.back().frames.back() == p.frame) {
       ThrowRowError(file, p.line,
-                    "duplicate row for frame " + FormatNumber(p.frame) +
-                        " and id " + std::to_string(p.track_id) +
-                        " (first at line " +
+                    "duplicate row for frame " + FormatNumber(p.frame) + " and id " +
+                        std::to_string(p.track_id) + " (first at line " +
                         std::to_string(series.back().lines.back()) + ")");
     }
     series.back().frames.push_back(p.frame);
@@ -55,8 +51,7 @@ AgentTrack SeriesToTrack(const std::string& file, const TrackSeries& series,
     const double rounded = std::round(step);
     if (std::fabs(step - rounded) > 1e-9) {
       ThrowRowError(file, i < series.lines.size() ? series.lines[i] : 0,
-                    "frame " + FormatNumber(series.frames[i]) +
-                        " is not a multiple of " +
+                    "frame " + FormatNumber(series.frames[i]) + " is not a multiple of " +
                         FormatNumber(frames_per_step));
     }
     steps.push_back(static_cast<int>(rounded));

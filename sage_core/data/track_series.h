@@ -25,14 +25,12 @@ struct TrackSeries {
   int id = 0;
   std::vector<double> frames;  // strictly increasing
   std::vector<Eigen::Vector2d> positions;
-  std::vector<std::size_t>
-      lines;  // source line of each sample (0 for resampled ones)
+  std::vector<std::size_t> lines;  // source line of each sample (0 for resampled ones)
 };
 
 // Groups rows by agent id (ascending ids, frames ascending). A second row with
 // the same (frame, id) throws DataError `<file>:<line>: duplicate row ...`.
-std::vector<TrackSeries> GroupByTrack(const std::string& file,
-                                      std::vector<TrackPoint> points);
+std::vector<TrackSeries> GroupByTrack(const std::string& file, std::vector<TrackPoint> points);
 
 // Puts a series on the step grid (step = frame / frames_per_step). A frame that
 // is not a multiple of frames_per_step throws DataError `<file>:<line>: frame

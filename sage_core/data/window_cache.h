@@ -15,11 +15,11 @@ namespace sage {
 // the cache key.
 inline constexpr std::uint32_t kWindowCacheFormatVersion = 1;
 
-// The windows as bytes (every double bit for bit), and back. DecodeWindows
-// throws DataError on malformed input; `what` names the input in the message.
+// The windows as bytes, every double bit for bit, and back. The payload holds each distinct
+// 2-vector and each distinct string (source, profile) once, and the windows refer to them by
+// index. DecodeWindows throws DataError on malformed input; `what` names the input.
 std::string EncodeWindows(const std::vector<SceneWindow>& windows);
-std::vector<SceneWindow> DecodeWindows(const std::string& payload,
-                                       const std::string& what);
+std::vector<SceneWindow> DecodeWindows(const std::string& payload, const std::string& what);
 
 // Writes header + payload to a temporary file beside `path`, then renames it
 // over `path`. Throws DataError naming the file when it cannot be written.
@@ -40,7 +40,6 @@ struct CacheReadResult {
 };
 
 // Never throws for a bad file: a problem is reported in the result.
-CacheReadResult ReadWindowCache(const std::string& path,
-                                const std::string& key);
+CacheReadResult ReadWindowCache(const std::string& path, const std::string& key);
 
 }  // namespace sage
