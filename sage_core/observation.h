@@ -23,11 +23,17 @@ inline constexpr double kStepDt = 0.4; // seconds per step
 using History = std::array<Eigen::Vector2d, kObsSteps>;
 using HistoryMask = std::array<bool, kObsSteps>;
 
+inline History ZeroHistory() {
+  History h;
+  h.fill(Eigen::Vector2d::Zero());
+  return h;
+}
+
 struct EntityObservation {
   int id = 0;
   Role role = Role::kPha;
   Eigen::Vector2d geometry = Eigen::Vector2d(0.5, 0.5);  // (length, width); zero = point agent
-  History history;
+  History history = ZeroHistory();
   HistoryMask valid{};
 
   const Eigen::Vector2d& position() const { return history.back(); }
@@ -40,7 +46,7 @@ struct RobotObservation {
   double heading = 0.0;                                // theta^0 (SPEC section 3)
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   Eigen::Vector2d geometry = Eigen::Vector2d(0.6, 0.5);
-  History history;
+  History history = ZeroHistory();
   HistoryMask valid{};
 };
 

@@ -1,0 +1,143 @@
+#include "sage_core/model/checkpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model_test_util.h"
+#include "sage_core/model/model_error.h"
+#include "sage_core/model/synthetic_windows.h"
+
+namespace sage {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::SmallConfig;
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sage_ckpt_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    torch::manual_seed(31);
+    ModelConfig c = SmallConfig();
+    c.norm.velocity_scale = 0.73;
+    model_ = SageModel(c);
+    SyntheticOptions options;
+    options.num_windows = 3;
+    windows_ = MakeSyntheticWindows(options);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  torch::Tensor Loss(SageModel& model) {
+    torch::NoGradGuard no_grad;
+    const SceneBatch batch =
+        BuildSceneBatch({&windows_[0], &windows_[1], &windows_[2]}, model->config());
+    torch::manual_seed(5);
+    const torch::Tensor level = torch::tensor({3, 50, 100}, torch::kInt64);
+    const torch::Tensor noise = torch::randn(batch.target.sizes());
+    return model->DiffusionLoss(batch, level, noise);
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Read(const std::string& path) const {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  void Write(const std::string& path, const std::string& bytes) const {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  // The error message of loading `path`, empty when it loads.
+  static std::string LoadError(const std::string& path) {
+    try {
+      LoadCheckpoint(path);
+    } catch (const ModelError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+  SageModel model_{nullptr};
+  std::vector<SceneWindow> windows_;
+};
+
+TEST_F(CheckpointTest, RoundTripReproducesOutputsExactly) {
+  CheckpointMeta meta;
+  meta.data_hash = "abc";
+  meta.step = 17;
+  meta.epoch = 2;
+  SaveCheckpoint(Path("m.ckpt"), model_, meta);
+  LoadedCheckpoint loaded = LoadCheckpoint(Path("m.ckpt"));
+  EXPECT_EQ(loaded.meta.step, 17);
+  EXPECT_EQ(loaded.meta.epoch, 2);
+  EXPECT_EQ(loaded.meta.data_hash, "abc");
+  EXPECT_EQ(loaded.meta.parameter_count, model_->ParameterCount());
+  EXPECT_FALSE(loaded.meta.git_revision.empty());
+  EXPECT_DOUBLE_EQ(loaded.config.norm.velocity_scale, 0.73);
+  EXPECT_TRUE(torch::equal(Loss(model_), Loss(loaded.model)));
+  for (const auto& p : model_->named_parameters()) {
+    EXPECT_TRUE(torch::equal(p.value(), loaded.model->named_parameters()[p.key()])) << p.key();
+  }
+}
+
+TEST_F(CheckpointTest, Float16StorageIsSmallerAndClose) {
+  SaveCheckpoint(Path("f32.ckpt"), model_, {});
+  CheckpointWriteOptions half;
+  half.float16 = true;
+  SaveCheckpoint(Path("f16.ckpt"), model_, {}, half);
+  EXPECT_LT(fs::file_size(Path("f16.ckpt")), 0.7 * fs::file_size(Path("f32.ckpt")));
+  LoadedCheckpoint loaded = LoadCheckpoint(Path("f16.ckpt"));
+  EXPECT_EQ(loaded.weights_dtype, "float16");
+  EXPECT_NEAR(Loss(loaded.model).item<double>(), Loss(model_).item<double>(), 1e-2);
+}
+
+TEST_F(CheckpointTest, CorruptTruncatedMissingAndMismatchedFilesGiveOneLineErrors) {
+  SaveCheckpoint(Path("good.ckpt"), model_, {});
+  const std::string good = Read(Path("good.ckpt"));
+
+  EXPECT_NE(LoadError(Path("absent.ckpt")).find("cannot open file"), std::string::npos);
+
+  Write(Path("trunc.ckpt"), good.substr(0, good.size() - 100));
+  const std::string trunc = LoadError(Path("trunc.ckpt"));
+  EXPECT_NE(trunc.find("trunc.ckpt: truncated"), std::string::npos) << trunc;
+
+  std::string flipped = good;
+  flipped[flipped.size() - 500] ^= 0x5a;
+  Write(Path("flip.ckpt"), flipped);
+  const std::string flip = LoadError(Path("flip.ckpt"));
+  EXPECT_NE(flip.find("blob 'weights' fails its SHA-256 check"), std::string::npos) << flip;
+
+  Write(Path("magic.ckpt"), "PK\x03\x04 not ours");
+  EXPECT_NE(LoadError(Path("magic.ckpt")).find("not a SAGE checkpoint"), std::string::npos);
+
+  // A header that claims a wider denoiser than the stored tensors.
+  const size_t first = good.find('\n'), second = good.find('\n', first + 1);
+  nlohmann::json header = nlohmann::json::parse(good.substr(first + 1, second - first - 1));
+  ModelConfig wide = SmallConfig();
+  wide.denoiser.d = 64;
+  header["model"]["denoiser"]["d"] = 64;
+  header["parameter_count"] = SageModel(wide)->ParameterCount();
+  Write(Path("shape.ckpt"), good.substr(0, first + 1) + header.dump() + good.substr(second));
+  const std::string shape = LoadError(Path("shape.ckpt"));
+  EXPECT_NE(shape.find("shape.ckpt: tensor 'denoiser."), std::string::npos) << shape;
+  EXPECT_NE(shape.find("the model expects [64"), std::string::npos) << shape;
+
+  header["model"]["denoiser"]["d"] = "wide";
+  Write(Path("type.ckpt"), good.substr(0, first + 1) + header.dump() + good.substr(second));
+  const std::string type = LoadError(Path("type.ckpt"));
+  EXPECT_NE(type.find("field 'denoiser.d' must be an integer"), std::string::npos) << type;
+  for (const std::string& message : {trunc, flip, shape, type}) {
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace sage

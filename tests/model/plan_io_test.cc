@@ -1,0 +1,67 @@
+#include "sage_core/model/plan_io.h"
+
+#include <gtest/gtest.h>
+
+#include "sage_core/model/model_error.h"
+
+namespace sage {
+namespace {
+
+const char* kScene = R"({
+  "profile": "eth_ucy",
+  "robots": [{"id": 4, "position": [1, 2], "velocity": [1, 0], "goal": [6, 2]}],
+  "entities": [
+    {"id": 7, "role": "HNAA",
+     "history": [null, null, [0, 0], [0.4, 0], [0.8, 0], [1.2, 0], [1.6, 0], [2.0, 0]]}
+  ]
+})";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ObservationFromJson(nlohmann::json::parse(text), "scene.json");
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PlanIoTest, ReadsTheDocumentedSceneFormat) {
+  const Observation o = ObservationFromJson(nlohmann::json::parse(kScene), "scene.json");
+  EXPECT_EQ(o.profile.name, "eth_ucy");
+  ASSERT_EQ(o.robots.size(), 1u);
+  EXPECT_EQ(o.robots[0].id, 4);
+  EXPECT_EQ(o.robots[0].goal, Eigen::Vector2d(6, 2));
+  EXPECT_DOUBLE_EQ(o.robots[0].heading, 0.0);
+  EXPECT_EQ(o.robots[0].geometry, Eigen::Vector2d(0.6, 0.5));
+  ASSERT_EQ(o.entities.size(), 1u);
+  const EntityObservation& e = o.entities[0];
+  EXPECT_EQ(e.role, Role::kHnaa);
+  EXPECT_EQ(e.geometry, Eigen::Vector2d(1.8, 0.6));  // the role's default footprint
+  EXPECT_FALSE(e.valid[0]);
+  EXPECT_FALSE(e.valid[1]);
+  EXPECT_TRUE(e.valid[2]);
+  EXPECT_EQ(e.history[0], Eigen::Vector2d(0, 0));  // holds the earliest observed position
+  EXPECT_EQ(e.position(), Eigen::Vector2d(2.0, 0));
+}
+
+TEST(PlanIoTest, BadFieldsGiveOneLineErrorsNamingTheField) {
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0]}]})"),
+            "scene.json: field 'robots[0].goal' is missing");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, "a"], "goal": [1, 1]}]})"),
+            "scene.json: field 'robots[0].position' must be [x, y]");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}],
+                        "entities": [{"role": "dog", "history": []}]})"),
+            "scene.json: field 'entities[0].role' is 'dog', must be PHA, HNAA or SSAA");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}],
+                        "entities": [{"history": [[0,0],[0,0],[0,0],[0,0],[0,0],[0,0],[0,0],null]}]})"),
+            "scene.json: field 'entities[0].history[7]' must be a position (observed now)");
+  EXPECT_EQ(ErrorOf(R"({"robots": [], "profile": "sim"})"),
+            "scene.json: field 'robots' must list at least one robot");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1], "speed": 2}]})"),
+            "scene.json: field 'robots[0].speed' is not a known field");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}], "profile": "mars"})"),
+            "scene.json: field 'profile' is 'mars', must be eth_ucy, sim or sdd");
+}
+
+}  // namespace
+}  // namespace sage
