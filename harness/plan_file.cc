@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "harness/mujoco_handles.h"
+#include "mjcf/json_document.h"
 
 namespace sage {
 namespace {
@@ -29,9 +30,9 @@ double Number(const json& j, const std::string& source, const std::string& field
 PlanFile ParsePlanFile(const std::string& text, const std::string& source) {
   json root;
   try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    Fail(source, "(syntax)", std::string("invalid JSON: ") + e.what());
+    root = ParseJsonDocument(text, source);
+  } catch (const JsonDocumentError& e) {
+    throw HarnessError(e.what());
   }
   if (!root.is_object()) Fail(source, "(root)", "expected an object");
   for (const auto& [key, value] : root.items()) {

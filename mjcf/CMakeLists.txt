@@ -2,6 +2,7 @@
 # (the harness loads what this writes).
 add_library(sage_mjcf
   atomic_file.cc
+  json_document.cc
   layout.cc
   robot_model.cc
   roles.cc
