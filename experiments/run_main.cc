@@ -11,7 +11,10 @@
 #include "harness/fixed_plan_planner.h"
 #include "harness/mujoco_handles.h"
 #include "harness/plan_file.h"
+#include "harness/recording/recording_error.h"
+#include "harness/recording_hook.h"
 #include "mjcf/scenario.h"
+#include "sage_core/model/model_error.h"
 #include "sage_core/hash.h"
 #include "sage_core/runtime.h"
 
@@ -99,7 +102,24 @@ int main(int argc, char** argv) {
   app.add_flag("--no-stop", no_stop, "run the full duration even when every robot has arrived");
   app.add_flag("--progress", config.progress, "progress line on stderr");
   app.add_option("--threads", choice.threads, "CPU threads for the planner (0: all cores)");
+  bool record = false, no_overlays = false, unguided = false;
+  int png_every = 0;
+  std::string camera = "overview";
+  sage::RecorderOptions recording;
+  recording.fps = 20.0;
+  auto* record_group = app.add_option_group("recording", "headless EGL recording");
+  record_group->add_flag("--record", record, "write episode.mp4 (H.264) to the output folder");
+  record_group->add_option("--png-every", png_every, "also a PNG of every n-th frame (0: none)");
+  record_group->add_option("--fps", recording.fps, "video frame rate")->capture_default_str();
+  record_group->add_option("--width", recording.width, "frame width")->capture_default_str();
+  record_group->add_option("--height", recording.height, "frame height")->capture_default_str();
+  record_group->add_option("--camera", camera, "overview, or follow:<robot index>")
+      ->capture_default_str();
+  record_group->add_flag("--no-overlays", no_overlays, "no plans, ellipses, trails or text");
+  record_group->add_flag("--show-unguided", unguided,
+                         "SAGE: also sample unguided plans and draw them (red) beside the guided");
   CLI11_PARSE(app, argc, argv);
+  choice.compute_unguided = unguided;
 
   try {
     sage::ConfigureRuntime(choice.threads);
@@ -129,11 +149,51 @@ int main(int argc, char** argv) {
         config.provenance["checkpoint_sha256"] = sage::Sha256File(choice.checkpoint);
       }
     }
-    const sage::EpisodeResult result = sage::RunEpisode(scenario, *planner, config, out_dir);
+    std::unique_ptr<sage::RecordingHook> recorder;
+    if (record || png_every > 0) {
+      if (camera.rfind("follow:", 0) == 0) {
+        recording.camera.mode = sage::CameraSpec::Mode::kFollowRobot;
+        recording.camera.robot_index = std::stoi(camera.substr(7));
+      } else if (camera != "overview") {
+        throw std::invalid_argument("--camera: expected overview or follow:<robot index>");
+      }
+      if (no_overlays) {
+        sage::OverlaySwitches& o = recording.overlays;
+        o.sampled_plans = o.executed_plans = o.guided_plans = o.unguided_plans = false;
+        o.goals = o.ellipses = o.robot_trails = o.entity_trails = o.highlights = o.text = false;
+      }
+      std::filesystem::create_directories(out_dir);
+      if (record) recording.mp4_path = out_dir + "/episode.mp4";
+      if (png_every > 0) {
+        recording.png_dir = out_dir + "/frames";
+        recording.png_every = png_every;
+      }
+      recording.duration = duration > 0 ? duration : scenario.duration;
+      config.offscreen_width = std::max(config.offscreen_width, recording.width);
+      config.offscreen_height = std::max(config.offscreen_height, recording.height);
+      recorder = std::make_unique<sage::RecordingHook>(recording);
+    }
+    const sage::EpisodeResult result =
+        sage::RunEpisode(scenario, *planner, config, out_dir, recorder.get());
     PrintSummary(result);
+    if (recorder) {
+      const sage::RecordingStats& st = recorder->stats();
+      std::printf(
+          "recording: %d frames (%d rendered) at %.0f fps, %dx%d; render %.1f s, read-back %.1f s, "
+          "encode %.1f s, png %.1f s%s%s\n",
+          st.frames, st.renders, recording.fps, recording.width, recording.height,
+          st.render_seconds, st.readback_seconds, st.encode_seconds, st.png_seconds,
+          record ? "; video " : "", record ? recording.mp4_path.c_str() : "");
+    }
     std::printf("outputs: %s/{scene.xml,log.jsonl,plans.jsonl,events.jsonl,summary.json}\n",
                 out_dir.c_str());
     return result.failed ? kEpisodeFailed : 0;
+  } catch (const sage::ModelError& e) {
+    std::fprintf(stderr, "sage_run: %s\n", e.what());
+    return kBadInput;
+  } catch (const sage::RecordingError& e) {
+    std::fprintf(stderr, "sage_run: %s\n", e.what());
+    return kBadInput;
   } catch (const sage::ScenarioError& e) {
     std::fprintf(stderr, "sage_run: %s\n", e.what());
     return kBadInput;
