@@ -1,0 +1,152 @@
+#include "experiments/lib/shard_runner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "mjcf/atomic_file.h"
+
+namespace sage {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool UsableKey(const std::string& key) {
+  if (key.empty() || key[0] == '.') return false;
+  for (const char c : key) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '=' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+void CheckKeys(const std::vector<TableCell>& cells) {
+  std::set<std::string> seen;
+  for (const TableCell& cell : cells) {
+    if (!UsableKey(cell.key)) {
+      throw std::invalid_argument("table cell key '" + cell.key +
+                                  "': use only letters, digits and . _ = -");
+    }
+    if (!seen.insert(cell.key).second) {
+      throw std::invalid_argument("table cell key '" + cell.key + "' appears twice");
+    }
+  }
+}
+
+std::string FormatSeconds(double s) {
+  char buffer[32];
+  if (s >= 3600) {
+    std::snprintf(buffer, sizeof(buffer), "%.1f h", s / 3600);
+  } else if (s >= 60) {
+    std::snprintf(buffer, sizeof(buffer), "%.1f min", s / 60);
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%.0f s", s);
+  }
+  return buffer;
+}
+
+}  // namespace
+
+ShardSpec ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  ShardSpec shard;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    size_t used_index = 0, used_count = 0;
+    shard.index = std::stoi(text.substr(0, slash), &used_index);
+    shard.count = std::stoi(text.substr(slash + 1), &used_count);
+    if (used_index != slash || used_count != text.size() - slash - 1) {
+      throw std::invalid_argument("trailing characters");
+    }
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--shard '" + text + "': expected i/N, for example 0/4");
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    throw std::invalid_argument("--shard '" + text + "': need 0 <= i < N");
+  }
+  return shard;
+}
+
+std::string CellResultPath(const std::string& out_dir, const TableCell& cell) {
+  return (fs::path(out_dir) / "cells" / (cell.key + ".json")).string();
+}
+
+ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& shard,
+                        const ShardRunOptions& options,
+                        const std::function<nlohmann::json(const TableCell&)>& run_cell) {
+  CheckKeys(cells);
+  fs::create_directories(fs::path(options.out_dir) / "cells");
+  std::vector<const TableCell*> todo;
+  ShardRunReport report;
+  for (size_t p = 0; p < cells.size(); ++p) {
+    if (static_cast<int>(p % static_cast<size_t>(shard.count)) != shard.index) continue;
+    ++report.assigned;
+    if (fs::exists(CellResultPath(options.out_dir, cells[p]))) {
+      ++report.skipped;
+    } else {
+      todo.push_back(&cells[p]);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (const TableCell* cell : todo) {
+    nlohmann::json result = run_cell(*cell);
+    result["key"] = cell->key;
+    result["config"] = cell->config;
+    WriteFileAtomically(CellResultPath(options.out_dir, *cell), result.dump(1) + "\n");
+    ++report.ran;
+    if (options.progress) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = report.ran / std::max(elapsed, 1e-9);
+      const double eta = (static_cast<double>(todo.size()) - report.ran) / rate;
+      std::fprintf(stderr, "[%s] shard %d/%d: %d/%zu cells (%d done before)  %.2f cells/min  ETA %s\n",
+                   options.label.c_str(), shard.index, shard.count, report.ran, todo.size(),
+                   report.skipped, rate * 60.0, FormatSeconds(eta).c_str());
+    }
+  }
+  return report;
+}
+
+std::vector<nlohmann::json> CollectCellResults(const std::vector<TableCell>& cells,
+                                               const std::string& out_dir) {
+  CheckKeys(cells);
+  std::vector<nlohmann::json> results;
+  std::vector<std::string> missing;
+  for (const TableCell& cell : cells) {
+    const std::string path = CellResultPath(out_dir, cell);
+    std::ifstream in(path);
+    if (!in) {
+      missing.push_back(cell.key);
+      continue;
+    }
+    nlohmann::json result;
+    try {
+      result = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(path + ": not a cell result (" + e.what() +
+                               "); delete it and rerun its shard");
+    }
+    if (result.value("config", nlohmann::json()) != cell.config) {
+      throw std::runtime_error(path + ": config: differs from the table's cell '" + cell.key +
+                               "'; use a fresh --out folder after changing a table");
+    }
+    results.push_back(std::move(result));
+  }
+  if (!missing.empty()) {
+    std::ostringstream what;
+    what << out_dir << ": " << missing.size() << " of " << cells.size()
+         << " cells have no result yet (";
+    for (size_t i = 0; i < missing.size() && i < 5; ++i) what << (i ? ", " : "") << missing[i];
+    if (missing.size() > 5) what << ", ...";
+    what << "); run the missing shards first";
+    throw std::runtime_error(what.str());
+  }
+  return results;
+}
+
+}  // namespace sage

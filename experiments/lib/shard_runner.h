@@ -1,0 +1,58 @@
+// Runs the cells of an experiment table as independent shards that survive being killed: each
+// finished cell is one JSON file written atomically, so a rerun skips it and a merge reads them all.
+// Works unchanged under GNU parallel (`--shard {}/N`) or a Slurm array (`$SLURM_ARRAY_TASK_ID`).
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace sage {
+
+// Shard `index` of `count` (0 <= index < count) takes the cells whose position p satisfies
+// p % count == index.
+struct ShardSpec {
+  int index = 0;
+  int count = 1;
+};
+
+// "i/N". Throws std::invalid_argument naming `text` when it is not a shard.
+ShardSpec ParseShard(const std::string& text);
+
+// One cell of a table: a key that is stable across runs (it names the result file, so only
+// [A-Za-z0-9._=-] are allowed) and the configuration it runs with.
+struct TableCell {
+  std::string key;
+  nlohmann::json config;
+};
+
+struct ShardRunOptions {
+  std::string out_dir;    // results in <out_dir>/cells/<key>.json
+  bool progress = true;   // a progress line (done/total, rate, ETA) on stderr
+  std::string label;      // shown in the progress line
+};
+
+struct ShardRunReport {
+  int assigned = 0;  // cells of this shard
+  int skipped = 0;   // already finished before this run
+  int ran = 0;
+};
+
+// Runs `run_cell` on every cell of `shard` that has no result yet and writes each result (the
+// returned JSON, with "key" and "config" added) atomically. Throws std::invalid_argument for
+// duplicate or unusable keys; exceptions from run_cell propagate (finished cells stay written).
+ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& shard,
+                        const ShardRunOptions& options,
+                        const std::function<nlohmann::json(const TableCell&)>& run_cell);
+
+// Path of a cell's result file.
+std::string CellResultPath(const std::string& out_dir, const TableCell& cell);
+
+// The results of all cells in cell order. Throws std::runtime_error listing the missing cells
+// (at most five, then a count) or naming a result whose config differs from the cell's (a table
+// definition changed under an old output folder).
+std::vector<nlohmann::json> CollectCellResults(const std::vector<TableCell>& cells,
+                                               const std::string& out_dir);
+
+}  // namespace sage

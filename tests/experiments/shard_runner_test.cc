@@ -1,0 +1,99 @@
+#include "experiments/lib/shard_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace sage {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("sage_shard_runner_" + name);
+  fs::remove_all(dir);
+  return dir.string();
+}
+
+std::vector<TableCell> Cells(int n) {
+  std::vector<TableCell> cells;
+  for (int i = 0; i < n; ++i) cells.push_back({"cell_" + std::to_string(i), {{"x", i}}});
+  return cells;
+}
+
+nlohmann::json Square(const TableCell& cell) {
+  const int x = cell.config.at("x");
+  return {{"y", x * x}};
+}
+
+TEST(ShardRunner, ParsesShardsAndRejectsNonsense) {
+  const ShardSpec s = ParseShard("2/5");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 5);
+  for (const char* bad : {"", "3", "5/5", "-1/4", "1/0", "1/4x", "a/b"}) {
+    EXPECT_THROW(ParseShard(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(ShardRunner, ShardsPartitionTheCellsAndMergeEqualsOneRun) {
+  const std::vector<TableCell> cells = Cells(7);
+  const std::string sharded = FreshDir("sharded"), whole = FreshDir("whole");
+  int ran = 0;
+  for (int i = 0; i < 3; ++i) {
+    ran += RunShard(cells, {i, 3}, {sharded, false, "t"}, Square).ran;
+  }
+  EXPECT_EQ(ran, 7);
+  RunShard(cells, {0, 1}, {whole, false, "t"}, Square);
+  const auto a = CollectCellResults(cells, sharded), b = CollectCellResults(cells, whole);
+  ASSERT_EQ(a.size(), 7u);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a[4]["y"], 16);
+  EXPECT_EQ(a[4]["key"], "cell_4");
+}
+
+TEST(ShardRunner, AKilledShardResumesWhereItStopped) {
+  const std::vector<TableCell> cells = Cells(6);
+  const std::string dir = FreshDir("killed");
+  int calls = 0;
+  auto dies_on_third = [&](const TableCell& cell) {
+    if (++calls == 3) throw std::runtime_error("killed");
+    return Square(cell);
+  };
+  EXPECT_THROW(RunShard(cells, {0, 1}, {dir, false, "t"}, dies_on_third), std::runtime_error);
+  EXPECT_THROW(CollectCellResults(cells, dir), std::runtime_error);  // 4 missing
+  calls = 0;
+  const ShardRunReport resumed = RunShard(cells, {0, 1}, {dir, false, "t"}, Square);
+  EXPECT_EQ(resumed.skipped, 2);
+  EXPECT_EQ(resumed.ran, 4);
+  const std::string whole = FreshDir("killed_whole");
+  RunShard(cells, {0, 1}, {whole, false, "t"}, Square);
+  EXPECT_EQ(CollectCellResults(cells, dir), CollectCellResults(cells, whole));
+}
+
+TEST(ShardRunner, MissingCellsAreNamedAndChangedTablesRefused) {
+  const std::vector<TableCell> cells = Cells(4);
+  const std::string dir = FreshDir("missing");
+  RunShard(cells, {0, 2}, {dir, false, "t"}, Square);
+  try {
+    CollectCellResults(cells, dir);
+    FAIL() << "expected missing cells";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("2 of 4 cells"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cell_1"), std::string::npos) << e.what();
+  }
+  RunShard(cells, {1, 2}, {dir, false, "t"}, Square);
+  std::vector<TableCell> changed = cells;
+  changed[2].config["x"] = 99;
+  EXPECT_THROW(CollectCellResults(changed, dir), std::runtime_error);
+}
+
+TEST(ShardRunner, KeysMustBeUniqueAndFileSafe) {
+  const std::string dir = FreshDir("keys");
+  EXPECT_THROW(RunShard({{"a/b", {}}}, {0, 1}, {dir, false, "t"}, Square), std::invalid_argument);
+  EXPECT_THROW(RunShard({{"a", {}}, {"a", {}}}, {0, 1}, {dir, false, "t"}, Square),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sage
