@@ -1,5 +1,6 @@
 #include "harness/episode_log.h"
 
+#include <array>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
@@ -26,10 +27,14 @@ void Append(std::string& out, double value) {
 ordered_json ToJson(const Eigen::Vector2d& v) { return ordered_json::array({v.x(), v.y()}); }
 
 ordered_json ToJson(const KinematicViolationCounts& c) {
-  return {{"steps", c.steps},           {"speed", c.speed},
-          {"lateral", c.lateral},       {"yaw_rate", c.yaw_rate},
-          {"max_speed", c.max_speed},   {"max_lateral", c.max_lateral},
-          {"max_yaw_rate", c.max_yaw_rate}, {"feasible", c.feasible()}};
+  return {{"steps", c.steps},
+          {"speed", c.speed},
+          {"lateral", c.lateral},
+          {"yaw_rate", c.yaw_rate},
+          {"max_speed", c.max_speed},
+          {"max_lateral", c.max_lateral},
+          {"max_yaw_rate", c.max_yaw_rate},
+          {"feasible", c.feasible()}};
 }
 
 ordered_json ToJson(const RobotMetrics& m) {
@@ -56,26 +61,28 @@ ordered_json ToJson(const RobotMetrics& m) {
       {"svr", m.svr},
       {"pir", m.pir},
       {"interaction_pair_ticks", m.interaction_pair_ticks},
-      {"zone_share", {{"intimate", m.zone_share[0]},
-                      {"personal", m.zone_share[1]},
-                      {"social", m.zone_share[2]}}},
+      {"zone_share",
+       {{"intimate", m.zone_share[0]}, {"personal", m.zone_share[1]}, {"social", m.zone_share[2]}}},
       {"min_entity_distance", m.min_entity_distance},
       {"min_entity_clearance", m.min_entity_clearance},
       {"min_robot_distance", m.min_robot_distance},
       {"min_wall_clearance", m.min_wall_clearance},
-      {"contacts", {{"entity", m.contacts_entity},
-                    {"entity_PHA", m.contacts_entity_by_role[0]},
-                    {"entity_HNAA", m.contacts_entity_by_role[1]},
-                    {"entity_SSAA", m.contacts_entity_by_role[2]},
-                    {"robot", m.contacts_robot},
-                    {"wall", m.contacts_wall}}},
-      {"tracking_error", {{"mean", m.mean_tracking_error},
-                          {"max", m.max_tracking_error},
-                          {"samples", m.tracking_samples}}},
-      {"plan_violation_rate", {{"steps", m.planned_steps},
-                               {"speed", m.plan_speed_violation_rate},
-                               {"lateral", m.plan_lateral_violation_rate},
-                               {"yaw_rate", m.plan_yaw_rate_violation_rate}}},
+      {"contacts",
+       {{"entity", m.contacts_entity},
+        {"entity_PHA", m.contacts_entity_by_role[0]},
+        {"entity_HNAA", m.contacts_entity_by_role[1]},
+        {"entity_SSAA", m.contacts_entity_by_role[2]},
+        {"robot", m.contacts_robot},
+        {"wall", m.contacts_wall}}},
+      {"tracking_error",
+       {{"mean", m.mean_tracking_error},
+        {"max", m.max_tracking_error},
+        {"samples", m.tracking_samples}}},
+      {"plan_violation_rate",
+       {{"steps", m.planned_steps},
+        {"speed", m.plan_speed_violation_rate},
+        {"lateral", m.plan_lateral_violation_rate},
+        {"yaw_rate", m.plan_yaw_rate_violation_rate}}},
   };
 }
 
@@ -90,13 +97,20 @@ ordered_json ConfigJson(const EpisodeConfig& c, double duration) {
           {"open_loop", c.open_loop},
           {"stop_when_done", c.stop_when_done},
           {"deadline_s", c.deadline},
-          {"tracker", {{"k_x", c.gains.k_x},
-                       {"k_y", c.gains.k_y},
-                       {"k_theta", c.gains.k_theta},
-                       {"v_max", c.limits.v_max},
-                       {"omega_max", c.limits.omega_max}}},
+          {"tracker",
+           {{"k_x", c.gains.k_x},
+            {"k_y", c.gains.k_y},
+            {"k_theta", c.gains.k_theta},
+            {"v_max", c.limits.v_max},
+            {"omega_max", c.limits.omega_max}}},
           {"provenance", provenance}};
 }
+
+// The columns of a robot's log.jsonl array and of robots.csv (after t and robot).
+constexpr std::array<const char*, 16> kRobotFields = {
+    "x",         "y",         "yaw",           "vx",          "vy",    "v_forward",
+    "v_lateral", "yaw_rate",  "wheel_left",    "wheel_right", "cmd_v", "cmd_omega",
+    "err_along", "err_cross", "goal_distance", "reached"};
 
 }  // namespace
 
@@ -105,11 +119,15 @@ EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_entities)
       log_entities_(log_entities),
       log_(PathIn(out_dir, "log.jsonl")),
       plans_(PathIn(out_dir, "plans.jsonl")),
-      events_(PathIn(out_dir, "events.jsonl")) {}
+      events_(PathIn(out_dir, "events.jsonl")),
+      robots_csv_(PathIn(out_dir, "robots.csv")) {}
 
-void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& config,
-                             uint64_t seed, const std::string& planner) {
+void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
+                             const std::string& planner) {
   const double duration = config.duration > 0 ? config.duration : scenario.duration;
+  std::string csv_header = "t,robot";
+  for (const char* field : kRobotFields) csv_header += std::string(",") + field;
+  robots_csv_.Write(csv_header);
   ordered_json header = {
       {"type", "header"},
       {"schema", "sage-log/1"},
@@ -117,9 +135,7 @@ void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& conf
       {"planner", planner},
       {"seed", seed},
       {"config", ConfigJson(config, duration)},
-      {"robot_fields",
-       {"x", "y", "yaw", "vx", "vy", "v_forward", "v_lateral", "yaw_rate", "wheel_left",
-        "wheel_right", "cmd_v", "cmd_omega", "err_along", "err_cross", "goal_distance", "reached"}},
+      {"robot_fields", kRobotFields},
       {"entity_fields", {"x", "y", "heading"}},
       {"entities_logged", log_entities_},
   };
@@ -136,17 +152,37 @@ void EpisodeLog::WriteTick(const TickSnapshot& tick) {
     const RobotTickState& r = tick.robots[j];
     if (j) s += ',';
     s += '[';
-    const double values[] = {r.pose.position.x(), r.pose.position.y(), r.pose.yaw,
-                             r.velocity.x(),      r.velocity.y(),      r.forward,
-                             r.lateral,           r.yaw_rate,          r.left_wheel,
-                             r.right_wheel,       r.command.v,         r.command.omega,
-                             r.command.error.along, r.command.error.cross, r.goal_distance};
+    const double values[] = {r.pose.position.x(),
+                             r.pose.position.y(),
+                             r.pose.yaw,
+                             r.velocity.x(),
+                             r.velocity.y(),
+                             r.forward,
+                             r.lateral,
+                             r.yaw_rate,
+                             r.left_wheel,
+                             r.right_wheel,
+                             r.command.v,
+                             r.command.omega,
+                             r.command.error.along,
+                             r.command.error.cross,
+                             r.goal_distance};
     for (double v : values) {
       Append(s, v);
       s += ',';
     }
     s += r.reached ? '1' : '0';
     s += ']';
+    std::string& row = csv_line_;
+    row.clear();
+    Append(row, tick.time);
+    row += ',' + std::to_string(j);
+    for (double v : values) {
+      row += ',';
+      Append(row, v);
+    }
+    row += r.reached ? ",1" : ",0";
+    robots_csv_.Write(row);
   }
   s += ']';
   if (log_entities_) {
@@ -201,9 +237,8 @@ void EpisodeLog::WriteEvent(const ViolationEvent& e) {
   events_.Write(record.dump());
 }
 
-void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& config,
-                              uint64_t seed, const std::string& planner,
-                              const EpisodeResult& result) {
+void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
+                              const std::string& planner, const EpisodeResult& result) {
   const double duration = config.duration > 0 ? config.duration : scenario.duration;
   ordered_json robots = ordered_json::array();
   int successes = 0, reached = 0;
@@ -226,24 +261,25 @@ void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& con
       {"scenario_name", scenario.name},
       {"seed", seed},
       {"git_revision", GitRevision()},
-      {"planner", {{"name", planner},
-                   {"calls", ps.calls},
-                   {"latency_ms", {{"mean", ps.mean_ms},
-                                   {"p50", ps.p50_ms},
-                                   {"p95", ps.p95_ms},
-                                   {"max", ps.max_ms}}},
-                   {"split_ms", {{"encoder", ps.mean_split.encoder_ms},
-                                 {"denoiser", ps.mean_split.denoiser_ms},
-                                 {"guidance", ps.mean_split.guidance_ms}}},
-                   {"deadline_misses", ps.deadline_misses}}},
-      {"episode", {{"sim_time", result.sim_time},
-                   {"physics_steps", result.physics_steps},
-                   {"wall_seconds", result.wall_seconds},
-                   {"physics_wall_seconds", result.physics_wall_seconds},
-                   {"real_time_factor", result.sim_time / std::max(result.wall_seconds, 1e-9)},
-                   {"success_rate", successes / n},
-                   {"goal_rate", reached / n},
-                   {"violation_intervals", counts}}},
+      {"planner",
+       {{"name", planner},
+        {"calls", ps.calls},
+        {"latency_ms",
+         {{"mean", ps.mean_ms}, {"p50", ps.p50_ms}, {"p95", ps.p95_ms}, {"max", ps.max_ms}}},
+        {"split_ms",
+         {{"encoder", ps.mean_split.encoder_ms},
+          {"denoiser", ps.mean_split.denoiser_ms},
+          {"guidance", ps.mean_split.guidance_ms}}},
+        {"deadline_misses", ps.deadline_misses}}},
+      {"episode",
+       {{"sim_time", result.sim_time},
+        {"physics_steps", result.physics_steps},
+        {"wall_seconds", result.wall_seconds},
+        {"physics_wall_seconds", result.physics_wall_seconds},
+        {"real_time_factor", result.sim_time / std::max(result.wall_seconds, 1e-9)},
+        {"success_rate", successes / n},
+        {"goal_rate", reached / n},
+        {"violation_intervals", counts}}},
       {"robots", robots},
       {"config", ConfigJson(config, duration)},
       {"scenario", ordered_json::parse(ScenarioToJson(scenario))},
@@ -254,14 +290,16 @@ void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& con
       ordered_json steps = ordered_json::array();
       for (const PlanStepCheck& s : c.steps) {
         steps.push_back({{"t", s.time},
-                         {"planned", {{"speed", s.planned_speed},
-                                      {"lateral", s.planned_lateral},
-                                      {"yaw_rate", s.planned_yaw_rate},
-                                      {"position", ToJson(s.planned_position)}}},
-                         {"executed", {{"speed", s.executed_speed},
-                                       {"lateral", s.executed_lateral},
-                                       {"yaw_rate", s.executed_yaw_rate},
-                                       {"position", ToJson(s.executed_position)}}},
+                         {"planned",
+                          {{"speed", s.planned_speed},
+                           {"lateral", s.planned_lateral},
+                           {"yaw_rate", s.planned_yaw_rate},
+                           {"position", ToJson(s.planned_position)}}},
+                         {"executed",
+                          {{"speed", s.executed_speed},
+                           {"lateral", s.executed_lateral},
+                           {"yaw_rate", s.executed_yaw_rate},
+                           {"position", ToJson(s.executed_position)}}},
                          {"position_error", s.position_error}});
       }
       checks.push_back({{"planned_violations", ToJson(c.planned)},

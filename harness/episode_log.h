@@ -1,5 +1,6 @@
 // The files of an episode's output folder: log.jsonl (one record per control tick), plans.jsonl
-// (one per plan), events.jsonl (one per violation), all flushed per record, and summary.json.
+// (one per plan), events.jsonl (one per violation), robots.csv (one row per robot and tick, for
+// spreadsheets and pandas), all flushed per record, and summary.json.
 #pragma once
 
 #include <string>
@@ -30,7 +31,9 @@ class EpisodeLog {
   JsonlWriter log_;
   JsonlWriter plans_;
   JsonlWriter events_;
-  std::string line_;  // reused buffer
+  JsonlWriter robots_csv_;
+  std::string line_;  // reused buffers
+  std::string csv_line_;
 };
 
 }  // namespace sage

@@ -12,7 +12,7 @@ class JsonlWriter {
  public:
   // Truncates or creates `path`; throws HarnessError naming the file on failure.
   explicit JsonlWriter(const std::string& path);
-  // One record; `line` must be a JSON object without a newline.
+  // One record: a line without its newline (a JSON object in .jsonl files, a row in .csv files).
   void Write(const std::string& line);
   const std::string& path() const { return path_; }
 

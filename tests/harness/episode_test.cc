@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
 #include "harness/fixed_plan_planner.h"
 #include "harness_test_util.h"
@@ -133,6 +134,14 @@ TEST(EpisodeTest, EveryExampleScenarioRunsAShortEpisode) {
         for (const auto& x : robot) ASSERT_TRUE(std::isfinite(x.get<double>()));
       }
     }
+    // robots.csv: a header, then one row per robot and tick with the log's values.
+    std::istringstream csv(ReadFile(r.out_dir + "/robots.csv"));
+    std::string row;
+    std::getline(csv, row);
+    EXPECT_EQ(row.rfind("t,robot,x,y,yaw,", 0), 0u) << row;
+    size_t rows = 0;
+    while (std::getline(csv, row)) ++rows;
+    EXPECT_EQ(rows, 101u * scenario.robots.size());
     const auto summary = nlohmann::json::parse(ReadFile(r.out_dir + "/summary.json"));
     EXPECT_EQ(summary["status"], "completed");
     EXPECT_EQ(summary["robots"].size(), scenario.robots.size());
