@@ -122,7 +122,7 @@ int Run(int argc, char** argv) {
     return app.exit(e);
   }
 
-  sage::EpisodeConfig config;
+  sage::EpisodeGeneratorConfig config;
   config.set = *sage::ParseEpisodeSet(set_name);
   config.split = *sage::ParseEpisodeSplit(split_name);
   config.seed = seed;
@@ -132,7 +132,7 @@ int Run(int argc, char** argv) {
   config.steps = steps;
   if (episodes < 0) episodes = sage::DefaultEpisodeCount(config.split);
   try {
-    sage::ValidateEpisodeConfig(config);
+    sage::ValidateEpisodeGeneratorConfig(config);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

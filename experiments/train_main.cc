@@ -21,7 +21,7 @@ namespace {
 #ifdef SAGE_TRAIN_HAS_SIM
 // Episodes 0 .. episodes-1 of the controlled-simulation generator, cut into windows.
 std::vector<sage::SceneWindow> SimWindows(const sage::DataConfig& c, std::string& description) {
-  sage::EpisodeConfig episodes;
+  sage::EpisodeGeneratorConfig episodes;
   const auto set = sage::ParseEpisodeSet(c.episode_set);
   if (!set) throw sage::ModelError("data.episode_set: unknown set '" + c.episode_set + "'");
   const auto split = sage::ParseEpisodeSplit(c.episode_split);
@@ -32,7 +32,7 @@ std::vector<sage::SceneWindow> SimWindows(const sage::DataConfig& c, std::string
   episodes.min_robots = c.min_robots;
   episodes.max_robots = c.max_robots;
   episodes.entities = c.entities;
-  sage::ValidateEpisodeConfig(episodes);
+  sage::ValidateEpisodeGeneratorConfig(episodes);
   const sage::EpisodeGenerator generator(episodes);
   sage::ScenarioWindowOptions options;
   options.stride = c.window_stride;

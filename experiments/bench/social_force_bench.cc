@@ -77,7 +77,7 @@ BENCHMARK(BM_Step)->Unit(benchmark::kMicrosecond);
 
 // One default episode (3 robots, 50 entities, 20 steps at 0.4 s simulated at 0.1 s).
 void BM_GenerateEpisode(benchmark::State& state) {
-  EpisodeConfig config;
+  EpisodeGeneratorConfig config;
   config.set = state.range(0) == 0 ? EpisodeSet::kControlled : EpisodeSet::kSocialGym;
   const EpisodeGenerator generator(config);
   uint64_t index = 0;

@@ -463,7 +463,7 @@ std::string EpisodeJsonLine(const Scenario& scenario) {
 
 int DefaultEpisodeCount(EpisodeSplit split) { return split == EpisodeSplit::kTrain ? 8192 : 1024; }
 
-void ValidateEpisodeConfig(const EpisodeConfig& c) {
+void ValidateEpisodeGeneratorConfig(const EpisodeGeneratorConfig& c) {
   auto fail = [](const std::string& field, const std::string& what) {
     throw std::invalid_argument("episode config: " + field + ": " + what);
   };
@@ -493,8 +493,8 @@ void ValidateEpisodeConfig(const EpisodeConfig& c) {
   }
 }
 
-EpisodeGenerator::EpisodeGenerator(EpisodeConfig config) : config_(std::move(config)) {
-  ValidateEpisodeConfig(config_);
+EpisodeGenerator::EpisodeGenerator(EpisodeGeneratorConfig config) : config_(std::move(config)) {
+  ValidateEpisodeGeneratorConfig(config_);
   for (LayoutType type : EpisodeSetLayouts(config_.set)) {
     LayoutSpec spec;
     spec.type = type;

@@ -30,7 +30,7 @@ std::string_view EpisodeSplitName(EpisodeSplit split);
 std::optional<EpisodeSplit> ParseEpisodeSplit(std::string_view name);
 int DefaultEpisodeCount(EpisodeSplit split);  // 8192 train, 1024 test
 
-struct EpisodeConfig {
+struct EpisodeGeneratorConfig {
   EpisodeSet set = EpisodeSet::kControlled;
   EpisodeSplit split = EpisodeSplit::kTrain;
   uint64_t seed = 0;
@@ -62,11 +62,11 @@ struct EpisodeConfig {
 std::string EpisodeJsonLine(const Scenario& scenario);
 
 // Throws std::invalid_argument naming the field when the configuration cannot be used.
-void ValidateEpisodeConfig(const EpisodeConfig& config);
+void ValidateEpisodeGeneratorConfig(const EpisodeGeneratorConfig& config);
 
 class EpisodeGenerator {
  public:
-  explicit EpisodeGenerator(EpisodeConfig config);
+  explicit EpisodeGenerator(EpisodeGeneratorConfig config);
 
   // Episode `index` of the configured set and split: deterministic in (seed, split, index),
   // independent of every other episode. Layouts cycle through the set (index mod 5).
@@ -75,10 +75,10 @@ class EpisodeGenerator {
   // The 64-bit seed of episode `index` (stored as Scenario::seed).
   uint64_t EpisodeSeed(uint64_t index) const;
 
-  const EpisodeConfig& config() const { return config_; }
+  const EpisodeGeneratorConfig& config() const { return config_; }
 
  private:
-  EpisodeConfig config_;
+  EpisodeGeneratorConfig config_;
   std::vector<Layout> layouts_;    // one per layout of the set
   std::vector<double> free_area_;  // walkable area of each (m^2)
 };

@@ -12,7 +12,7 @@
 namespace sage {
 namespace {
 
-std::vector<std::string> Episodes(const EpisodeConfig& config, int count) {
+std::vector<std::string> Episodes(const EpisodeGeneratorConfig& config, int count) {
   const EpisodeGenerator generator(config);
   std::vector<std::string> out;
   for (int i = 0; i < count; ++i) out.push_back(ScenarioToJson(generator.Generate(i)));
@@ -25,7 +25,7 @@ double Radius(const EntitySpec& e) {
 }
 
 TEST(EpisodeGenerator, SameSeedGivesIdenticalEpisodesAndOtherSeedsDiffer) {
-  EpisodeConfig config;
+  EpisodeGeneratorConfig config;
   config.seed = 3;
   const std::vector<std::string> a = Episodes(config, 6);
   EXPECT_EQ(a, Episodes(config, 6));
@@ -43,7 +43,7 @@ TEST(EpisodeGenerator, SameSeedGivesIdenticalEpisodesAndOtherSeedsDiffer) {
 
 // One line of JSON per episode, byte-identical for the same seed, read back to the same scenario.
 TEST(EpisodeGenerator, JsonLinesAreCompactAndRoundTrip) {
-  EpisodeConfig config;
+  EpisodeGeneratorConfig config;
   config.set = EpisodeSet::kSocialGym;
   config.seed = 12;
   const EpisodeGenerator a(config), b(config);
@@ -59,7 +59,7 @@ TEST(EpisodeGenerator, JsonLinesAreCompactAndRoundTrip) {
 }
 
 TEST(EpisodeGenerator, LayoutsCycleThroughTheSet) {
-  EpisodeConfig config;
+  EpisodeGeneratorConfig config;
   const EpisodeGenerator controlled(config);
   EXPECT_EQ(controlled.LayoutOf(0), LayoutType::kOpen);
   EXPECT_EQ(controlled.LayoutOf(4), LayoutType::kIntersection);
@@ -74,7 +74,7 @@ TEST(EpisodeGenerator, LayoutsCycleThroughTheSet) {
 // overlapping, robots' goals free; robots in the configured range; profile "sim".
 TEST(EpisodeGenerator, EpisodesStartClearOfWallsAndOfEachOther) {
   for (EpisodeSet set : {EpisodeSet::kControlled, EpisodeSet::kSocialGym}) {
-    EpisodeConfig config;
+    EpisodeGeneratorConfig config;
     config.set = set;
     config.seed = 1;
     config.min_robots = 1;
@@ -133,7 +133,7 @@ TEST(EpisodeGenerator, EpisodesStartClearOfWallsAndOfEachOther) {
 TEST(EpisodeGenerator, ExpertFuturesAreKinematicallyFeasible) {
   int windows_checked = 0, steps_checked = 0, stopped_steps = 0;
   for (EpisodeSet set : {EpisodeSet::kControlled, EpisodeSet::kSocialGym}) {
-    EpisodeConfig config;
+    EpisodeGeneratorConfig config;
     config.set = set;
     config.seed = 2;
     config.steps = 40;
@@ -185,7 +185,7 @@ TEST(EpisodeGenerator, ExpertFuturesAreKinematicallyFeasible) {
 // Entities stay inside the arena over a long episode (walls repel, waypoints are free).
 TEST(EpisodeGenerator, AgentsStayInsideTheArena) {
   for (EpisodeSet set : {EpisodeSet::kControlled, EpisodeSet::kSocialGym}) {
-    EpisodeConfig config;
+    EpisodeGeneratorConfig config;
     config.set = set;
     config.seed = 9;
     config.steps = 60;
@@ -215,14 +215,14 @@ TEST(EpisodeGenerator, AgentsStayInsideTheArena) {
 }
 
 TEST(EpisodeGenerator, InvalidConfigurationsAreRejected) {
-  EpisodeConfig config;
+  EpisodeGeneratorConfig config;
   config.min_robots = 4;
   config.max_robots = 3;
   EXPECT_THROW(EpisodeGenerator{config}, std::invalid_argument);
-  config = EpisodeConfig();
+  config = EpisodeGeneratorConfig();
   config.sim_dt = 0.3;
   EXPECT_THROW(EpisodeGenerator{config}, std::invalid_argument);
-  config = EpisodeConfig();
+  config = EpisodeGeneratorConfig();
   config.role_mix = {0, 0, 0};
   EXPECT_THROW(EpisodeGenerator{config}, std::invalid_argument);
 }

@@ -149,7 +149,7 @@ TEST(ScenarioWindows, RobotsWithoutExpertAreAnError) {
 
 TEST(ScenarioWindows, IdenticalFromMemoryAndFromTheScenarioFile) {
   for (EpisodeSet set : {EpisodeSet::kControlled, EpisodeSet::kSocialGym}) {
-    EpisodeConfig config;
+    EpisodeGeneratorConfig config;
     config.set = set;
     config.seed = 5;
     config.steps = 24;
