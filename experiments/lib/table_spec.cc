@@ -1,0 +1,284 @@
+#include "experiments/lib/table_spec.h"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sage_core/data/pseudo_roles.h"
+#include "sage_core/hash.h"
+#include "sage_core/model/json_fields.h"
+#include "sage_core/model/sage_planner.h"
+
+namespace sage {
+namespace {
+
+using nlohmann::json;
+
+const std::set<std::string>& PlannerNamesKnown() {
+  static const std::set<std::string> names = {"sage", "constant_velocity", "constant_velocity_goal",
+                                              "social_force"};
+  return names;
+}
+
+// Checks a data part and fills its defaults, so that the cell config says everything.
+json ResolveData(const json& data, const std::string& what, const std::string& path) {
+  JsonFields f(data, what, path);
+  std::string source;
+  f.String("source", source, /*required=*/true);
+  json out = {{"source", source}};
+  if (source == "dataset") {
+    std::string dataset, roles = "speed_threshold";
+    int num_robots = 1;
+    f.String("dataset", dataset, true);
+    f.String("pseudo_roles", roles);
+    f.Int("num_robots", num_robots, 1, 64);
+    if (!ParsePseudoRoleStrategy(roles)) f.Fail("pseudo_roles", "unknown strategy '" + roles + "'");
+    if (dataset.rfind("eth_ucy/", 0) != 0 && dataset.rfind("sdd/", 0) != 0) {
+      f.Fail("dataset", "'" + dataset + "' is neither eth_ucy/<scene>/<split> nor sdd/...");
+    }
+    out["dataset"] = dataset;
+    out["pseudo_roles"] = roles;
+    out["num_robots"] = num_robots;
+  } else if (source == "sim") {
+    std::string set = "controlled", split = "test";
+    int episodes = 1024, robots = 3, entities = 50, max_entities = 50;
+    uint64_t episode_seed = 0;
+    f.String("episode_set", set);
+    f.String("episode_split", split);
+    f.Int("episodes", episodes, 1, 1 << 20);
+    f.UInt64("episode_seed", episode_seed);
+    f.Int("robots", robots, 1, 64);
+    f.Int("entities", entities, 0, 1000);
+    f.Int("max_entities", max_entities, 1, 1000);
+    if (set != "controlled" && set != "socialgym")
+      f.Fail("episode_set", "unknown set '" + set + "'");
+    if (split != "train" && split != "test")
+      f.Fail("episode_split", "unknown split '" + split + "'");
+    out.update({{"episode_set", set},
+                {"episode_split", split},
+                {"episodes", episodes},
+                {"episode_seed", episode_seed},
+                {"robots", robots},
+                {"entities", entities},
+                {"max_entities", max_entities}});
+  } else {
+    f.Fail("source", "is '" + source + "', must be dataset or sim");
+  }
+  f.RejectUnknown();
+  return out;
+}
+
+// The checkpoint key a SAGE row uses when it names none: the model of the part's dataset.
+std::string AutoCheckpointKey(const json& data) {
+  if (data["source"] == "sim") return "sim/" + data["episode_set"].get<std::string>();
+  const std::string dataset = data["dataset"];
+  if (dataset.rfind("sdd/", 0) == 0) return "sdd";
+  const size_t second = dataset.find('/', 8);
+  return dataset.substr(0, second);  // eth_ucy/<scene>
+}
+
+json ResolvePlanner(json planner, const json& data, const TableSpec& spec,
+                    const TableOverrides& overrides, const std::string& what,
+                    const std::string& path) {
+  if (!planner.is_object()) throw TableError(what + ": " + path + ": must be an object");
+  const std::string name = planner.value("name", std::string());
+  if (!PlannerNamesKnown().count(name)) {
+    throw TableError(what + ": " + path + ".name: unknown planner '" + name +
+                     "' (sage, constant_velocity, constant_velocity_goal, social_force)");
+  }
+  if (name != "sage") {
+    for (const auto& item : planner.items()) {
+      if (item.key() != "name") {
+        throw TableError(what + ": " + path + "." + item.key() + ": not an option of " + name);
+      }
+    }
+    return planner;
+  }
+  std::string key = planner.value("checkpoint", std::string("auto"));
+  if (key == "auto") key = AutoCheckpointKey(data);
+  std::string file;
+  if (!overrides.every_checkpoint.empty()) {
+    file = overrides.every_checkpoint;
+  } else if (const auto it = overrides.checkpoints.find(key); it != overrides.checkpoints.end()) {
+    file = it->second;
+  } else if (const auto it2 = spec.checkpoints.find(key); it2 != spec.checkpoints.end()) {
+    file = it2->second;
+  } else {
+    throw TableError(what + ": " + path + ".checkpoint: no checkpoint for '" + key +
+                     "' in \"checkpoints\"");
+  }
+  planner["checkpoint"] = file;
+  planner["checkpoint_key"] = key;
+  if (overrides.num_samples > 0) planner["num_samples"] = overrides.num_samples;
+  if (overrides.stride > 0) planner["stride"] = overrides.stride;
+  // Validate every SAGE option now rather than in the middle of a run.
+  json sage_options = planner;
+  sage_options.erase("name");
+  sage_options.erase("checkpoint_key");
+  try {
+    SagePlannerConfigFromJson(sage_options, what);
+  } catch (const std::exception& e) {
+    throw TableError(std::string(e.what()) + " (in " + path + ")");
+  }
+  return planner;
+}
+
+}  // namespace
+
+const std::vector<std::string>& TableNames() {
+  static const std::vector<std::string> names = {
+      "main",         "eth_per_scene", "sdd_diagnostics",  "sdd_roles",      "lambda_sweep",
+      "scalability",  "r2r_ablation",  "encoder_ablation", "two_stage",      "w_goal_sweep",
+      "pseudo_roles", "social_force",  "sdd_multi_robot",  "socialgym_scale"};
+  return names;
+}
+
+TableSpec ParseTableSpec(const json& root, const std::string& what,
+                         const TableOverrides& overrides) {
+  if (!root.is_object()) throw TableError(what + ": the table definition must be a JSON object");
+  TableSpec spec;
+  spec.source_path = what;
+  JsonFields f(root, what, "");
+  f.String("name", spec.name, true);
+  f.String("title", spec.title, true);
+  f.String("paper_table", spec.paper_table);
+  f.String("note", spec.note);
+  f.String("aggregate_note", spec.aggregate_note);
+  f.Int("subset", spec.subset, 0, 1 << 30);
+  if (overrides.subset > 0) spec.subset = overrides.subset;
+  f.Accept("comment");
+
+  for (const json& c : f.Array("label_columns", true)) {
+    if (!c.is_string()) throw TableError(what + ": label_columns: every entry must be a string");
+    spec.label_columns.push_back(c);
+  }
+  for (const json& c : f.Array("columns", true)) {
+    if (c.is_string()) {
+      spec.columns.push_back({c, c});
+    } else if (c.is_object() && c.contains("name") && c["name"].is_string() &&
+               c.contains("metric") && c["metric"].is_string() && c.size() == 2) {
+      spec.columns.push_back({c["name"], c["metric"]});
+    } else {
+      throw TableError(what + ": columns: each is a name or {\"name\", \"metric\"}");
+    }
+  }
+  if (spec.columns.empty()) throw TableError(what + ": columns: empty");
+  if (const json& cps = f.Object("checkpoints"); !cps.is_null()) {
+    for (const auto& item : cps.items()) {
+      if (!item.value().is_string()) {
+        throw TableError(what + ": checkpoints." + item.key() + ": must be a path string");
+      }
+      spec.checkpoints[item.key()] = item.value();
+    }
+  }
+  if (root.contains("plot")) {
+    spec.plot = root["plot"];
+    f.Accept("plot");
+    if (!spec.plot.is_object() || !spec.plot.contains("kind")) {
+      throw TableError(what + ": plot: must be an object with a \"kind\"");
+    }
+  }
+  json default_planner = json::object(), default_data = json::object();
+  if (const json& d = f.Object("defaults"); !d.is_null()) {
+    for (const auto& item : d.items()) {
+      if (item.key() == "planner") {
+        default_planner = item.value();
+      } else if (item.key() == "data") {
+        default_data = item.value();
+      } else {
+        throw TableError(what + ": defaults." + item.key() + ": unknown field (planner, data)");
+      }
+    }
+  }
+  std::set<std::string> ids;
+  const json& rows = f.Array("rows", true);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const std::string path = "rows[" + std::to_string(r) + "]";
+    JsonFields rf(rows[r], what, path);
+    TableRow row;
+    rf.String("id", row.id, true);
+    rf.Bool("quoted", row.quoted);
+    rf.String("metric_prefix", row.metric_prefix);
+    if (!ids.insert(row.id).second)
+      throw TableError(what + ": " + path + ".id: '" + row.id + "' appears twice");
+    const json& labels = rf.Object("labels", true);
+    for (const std::string& column : spec.label_columns) {
+      if (!labels.contains(column) || !labels[column].is_string()) {
+        throw TableError(what + ": " + path + ".labels." + column + ": missing (a string)");
+      }
+      row.labels[column] = labels[column];
+    }
+    if (labels.size() != spec.label_columns.size()) {
+      throw TableError(what + ": " + path + ".labels: has a label that is not a label column");
+    }
+    json planner = default_planner;
+    if (const json& p = rf.Object("planner"); !p.is_null()) planner.merge_patch(p);
+    const json& parts = row.quoted ? json::array() : rf.Array("parts", true);
+    if (row.quoted) rf.Accept("parts");
+    if (!row.quoted && parts.empty()) throw TableError(what + ": " + path + ".parts: empty");
+    for (size_t p = 0; p < parts.size(); ++p) {
+      const std::string part_path = path + ".parts[" + std::to_string(p) + "]";
+      if (!parts[p].is_object()) throw TableError(what + ": " + part_path + ": must be an object");
+      json data = default_data;
+      data.merge_patch(parts[p]);
+      uint64_t seed = 1;
+      if (data.contains("seed")) {
+        if (!data["seed"].is_number_unsigned()) {
+          throw TableError(what + ": " + part_path + ".seed: must be an unsigned integer");
+        }
+        seed = data["seed"];
+        data.erase("seed");
+      }
+      int subset = spec.subset;
+      if (data.contains("subset")) {
+        if (!data["subset"].is_number_integer() || data["subset"].get<int>() < 0) {
+          throw TableError(what + ": " + part_path + ".subset: must be an integer >= 0");
+        }
+        subset = data["subset"];
+        data.erase("subset");
+      }
+      if (overrides.subset > 0) subset = overrides.subset;
+      json cell = {
+          {"data", ResolveData(data, what, part_path)}, {"subset", subset}, {"seed", seed}};
+      cell["planner"] =
+          ResolvePlanner(planner, cell["data"], spec, overrides, what, path + ".planner");
+      row.parts.push_back(std::move(cell));
+    }
+    rf.Accept("planner");
+    rf.RejectUnknown();
+    spec.rows.push_back(std::move(row));
+  }
+  f.RejectUnknown();
+  return spec;
+}
+
+TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides) {
+  std::ifstream in(path);
+  if (!in) throw TableError(path + ": cannot open the table definition");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::exception& e) {
+    std::string message = e.what();
+    throw TableError(path + ": not valid JSON: " + message.substr(0, message.find('\n')));
+  }
+  return ParseTableSpec(root, path, overrides);
+}
+
+std::string CellKey(const json& cell_config) {
+  return "c" + Sha256Hex(cell_config.dump()).substr(0, 16);
+}
+
+std::vector<TableCell> TableCells(const TableSpec& spec) {
+  std::vector<TableCell> cells;
+  std::set<std::string> keys;
+  for (const TableRow& row : spec.rows) {
+    for (const json& part : row.parts) {
+      std::string key = CellKey(part);
+      if (keys.insert(key).second) cells.push_back({std::move(key), part});
+    }
+  }
+  return cells;
+}
+
+}  // namespace sage
