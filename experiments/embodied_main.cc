@@ -1,0 +1,107 @@
+// sage_embodied: runs the embodied suite (every planner closed loop in MuJoCo on generated scenes
+// and SDD replays), one shard at a time and resumably, and merges the cells into tables.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "experiments/lib/embodied_aggregate.h"
+#include "experiments/lib/embodied_suite.h"
+#include "experiments/lib/shard_runner.h"
+#include "harness/mujoco_handles.h"
+#include "mjcf/scenario.h"
+#include "sage_core/data/data_error.h"
+#include "sage_core/hash.h"
+#include "sage_core/model/model_error.h"
+#include "sage_core/runtime.h"
+
+namespace {
+
+constexpr int kBadInput = 2;
+
+int Error(const std::string& message, int code) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n') c = ' ';
+  }
+  std::fprintf(stderr, "sage_embodied: %s\n", line.c_str());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs the embodied suite of a config: each cell is one closed-loop MuJoCo episode (planner x "
+      "scene set x N_r x seed) written as <out>/cells/<key>.json; a rerun skips finished cells. "
+      "Without --shard (or with --merge) the tables are written to <out>/embodied.md and CSVs."};
+  std::string config_path, out_dir, shard_text = "0/1", checkpoint;
+  std::string data_root = std::string(SAGE_SOURCE_DIR) + "/data";
+  bool merge = false, progress = false;
+  int threads = 1;
+  app.add_option("--config", config_path, "suite JSON (experiments/configs/embodied_*.json)")
+      ->required();
+  app.add_option("--out", out_dir, "output folder")->required();
+  auto* shard_option = app.add_option("--shard", shard_text, "run shard i of N (i/N)");
+  app.add_flag("--merge", merge, "only collect the finished cells and write the tables");
+  app.add_option("--checkpoint", checkpoint, "SAGE checkpoint (required by sage* planners)");
+  app.add_option("--threads", threads, "CPU threads of the planner (0: all cores)")
+      ->capture_default_str();
+  app.add_option("--data-root", data_root, "folder holding sdd/")->capture_default_str();
+  app.add_flag("--progress", progress, "progress line on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return Error(e.what(), kBadInput);
+  }
+
+  try {
+    if (threads < 0) throw std::invalid_argument("--threads: must not be negative");
+    const sage::ShardSpec shard = sage::ParseShard(shard_text);
+    const sage::EmbodiedSuiteConfig config = sage::LoadEmbodiedSuiteConfig(config_path);
+    std::string checkpoint_sha;
+    if (!checkpoint.empty()) {
+      if (!std::filesystem::is_regular_file(checkpoint)) {
+        throw std::invalid_argument("--checkpoint: " + checkpoint + ": no such file");
+      }
+      checkpoint_sha = sage::Sha256File(checkpoint);
+    }
+    const std::vector<sage::TableCell> cells = sage::EmbodiedCells(config, checkpoint_sha);
+    if (!merge) {
+      sage::ConfigureRuntime(threads);
+      sage::EmbodiedRunContext context;
+      context.checkpoint = checkpoint;
+      context.data_root = data_root;
+      context.episodes_dir = out_dir + "/episodes";
+      context.threads = threads;
+      const sage::ShardRunReport report = sage::RunShard(
+          cells, shard, {out_dir, progress, "embodied " + config.name},
+          [&](const sage::TableCell& cell) { return sage::RunEmbodiedCell(cell, context); });
+      std::printf("shard %d/%d: %d cells, %d already done, %d run\n", shard.index, shard.count,
+                  report.assigned, report.skipped, report.ran);
+      if (*shard_option && shard.count > 1) return 0;  // the merge comes after every shard
+    }
+    const std::vector<nlohmann::json> results = sage::CollectCellResults(cells, out_dir);
+    sage::WriteEmbodiedReports(results, out_dir, config.name);
+    int failed = 0;
+    for (const auto& r : results) failed += r["status"] == "failed";
+    std::printf("%zu cells (%d failed episodes): tables in %s/embodied.md and %s/embodied_*.csv\n",
+                results.size(), failed, out_dir.c_str(), out_dir.c_str());
+    return 0;
+  } catch (const sage::EmbodiedConfigError& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const sage::ModelError& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const sage::ScenarioError& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const sage::DataError& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const sage::HarnessError& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const std::invalid_argument& e) {
+    return Error(e.what(), kBadInput);
+  } catch (const std::exception& e) {
+    return Error(std::string("error: ") + e.what(), 1);
+  }
+}

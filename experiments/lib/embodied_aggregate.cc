@@ -1,0 +1,261 @@
+#include "experiments/lib/embodied_aggregate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "mjcf/atomic_file.h"
+
+namespace sage {
+namespace {
+
+using Json = nlohmann::json;
+
+std::string Format(double x, int digits = 4) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, x);
+  return buffer;
+}
+
+std::string MeanCi(const MetricSummary& s, int digits = 3) {
+  if (s.n == 0) return "n/a";
+  if (s.n < 2) return Format(s.mean, digits);
+  return Format(s.mean, digits) + " ± " + Format(s.ci95, digits);
+}
+
+const MetricSummary& Get(const EmbodiedGroupRow& row, const std::string& name) {
+  static const MetricSummary kEmpty;
+  const auto it = row.metrics.find(name);
+  return it == row.metrics.end() ? kEmpty : it->second;
+}
+
+std::string GroupLabel(const EmbodiedGroupRow& row) {
+  return row.n_robots > 0 ? std::to_string(row.n_robots) : "all";
+}
+
+}  // namespace
+
+double StudentT975(int df) {
+  static const double kTable[] = {12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060,
+                                  2.2622,  2.2281, 2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199,
+                                  2.1098,  2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687, 2.0639,
+                                  2.0595,  2.0555, 2.0518, 2.0484, 2.0452, 2.0423};
+  if (df < 1) throw std::invalid_argument("StudentT975: df must be at least 1");
+  if (df <= 30) return kTable[df - 1];
+  const double z = 1.959963984540054, n = df;
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+}
+
+MetricSummary Summarize(const std::vector<double>& values) {
+  MetricSummary s;
+  s.n = static_cast<int>(values.size());
+  if (s.n == 0) return s;
+  double sum = 0.0;
+  for (double x : values) sum += x;
+  s.mean = sum / s.n;
+  if (s.n < 2) return s;
+  double sq = 0.0;
+  for (double x : values) sq += (x - s.mean) * (x - s.mean);
+  const double sd = std::sqrt(sq / (s.n - 1));
+  s.ci95 = StudentT975(s.n - 1) * sd / std::sqrt(static_cast<double>(s.n));
+  return s;
+}
+
+const std::vector<EmbodiedMetricInfo>& EmbodiedMetrics() {
+  static const std::vector<EmbodiedMetricInfo> kMetrics = {
+      {"success", "success"},
+      {"reached", "goal reached"},
+      {"contacts", "contacts/robot"},
+      {"contacts_entity", "R2E contacts"},
+      {"contacts_PHA", "R2E PHA"},
+      {"contacts_HNAA", "R2E HNAA"},
+      {"contacts_SSAA", "R2E SSAA"},
+      {"contacts_robot", "R2R contacts"},
+      {"contacts_wall", "wall contacts"},
+      {"margin_breach_rate", "margin breach"},
+      {"svr", "SVR"},
+      {"pir", "PIR"},
+      {"zone_intimate", "intimate share"},
+      {"zone_personal", "personal share"},
+      {"zone_social", "social share"},
+      {"min_entity_distance", "min dist (m)"},
+      {"min_robot_distance", "min R2R dist (m)"},
+      {"time_to_goal", "time to goal (s)"},
+      {"path_length", "path (m)"},
+      {"spl", "SPL"},
+      {"mean_speed", "speed (m/s)"},
+      {"mean_acceleration", "accel (m/s2)"},
+      {"rms_jerk", "RMS jerk (m/s3)"},
+      {"stalled_time", "stalled (s)"},
+      {"speed_violation_rate", "exec speed viol"},
+      {"lateral_violation_rate", "exec slip viol"},
+      {"yaw_rate_violation_rate", "exec yaw-rate viol"},
+      {"max_lateral_slip", "max slip (m/s)"},
+      {"max_yaw_rate", "max yaw rate (rad/s)"},
+      {"plan_speed_violation_rate", "plan speed viol"},
+      {"plan_lateral_violation_rate", "plan slip viol"},
+      {"plan_yaw_rate_violation_rate", "plan yaw-rate viol"},
+      {"mean_tracking_error", "tracking err (m)"},
+      {"max_tracking_error", "max tracking err (m)"},
+      {"latency_mean_ms", "latency (ms)", true},
+      {"latency_p95_ms", "latency p95 (ms)", true},
+      {"deadline_miss_rate", "deadline misses", true},
+  };
+  return kMetrics;
+}
+
+std::vector<EmbodiedGroupRow> AggregateEmbodied(const std::vector<Json>& results,
+                                                EmbodiedGrouping grouping) {
+  using Key = std::tuple<std::string, std::string, int>;
+  std::vector<Key> order;
+  std::map<Key, std::vector<const Json*>> members;
+  for (const Json& r : results) {
+    const std::string key = r.value("key", std::string("?"));
+    try {
+      const Json& c = r.at("config");
+      Key k{c.at("planner").get<std::string>(), "all", 0};
+      if (grouping == EmbodiedGrouping::kPlannerRobots)
+        std::get<2>(k) = c.at("n_robots").get<int>();
+      if (grouping == EmbodiedGrouping::kPlannerSceneSet) {
+        std::get<1>(k) = c.at("scene_set").get<std::string>();
+      }
+      const std::string status = r.at("status");
+      if (status != "failed" && status != "completed") throw std::runtime_error("bad status");
+      if (status == "completed" && !r.at("episode").is_object()) {
+        throw std::runtime_error("episode is not an object");
+      }
+      if (!members.count(k)) order.push_back(k);
+      members[k].push_back(&r);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("embodied result " + key + ": malformed (" + e.what() + ")");
+    }
+  }
+  std::vector<EmbodiedGroupRow> rows;
+  for (const Key& k : order) {
+    EmbodiedGroupRow row;
+    std::tie(row.planner, row.scene_set, row.n_robots) = k;
+    std::map<std::string, std::vector<double>> values;
+    for (const Json* r : members[k]) {
+      ++row.episodes;
+      if ((*r)["status"] == "failed") {
+        ++row.failed;
+        values["success"].push_back(0.0);  // a failed episode is no success
+        values["reached"].push_back(0.0);
+        continue;
+      }
+      const Json& e = (*r)["episode"];
+      for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
+        if (!e.contains(m.name) || e[m.name].is_null()) continue;
+        if (!e[m.name].is_number()) {
+          throw std::runtime_error("embodied result " + r->value("key", std::string("?")) +
+                                   ": episode." + m.name + " is not a number");
+        }
+        values[m.name].push_back(e[m.name].get<double>());
+      }
+    }
+    for (const EmbodiedMetricInfo& m : EmbodiedMetrics())
+      row.metrics[m.name] = Summarize(values[m.name]);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string EmbodiedCsv(const std::vector<EmbodiedGroupRow>& rows, bool include_timing) {
+  std::ostringstream out;
+  out << "planner,scene_set,n_robots,episodes,failed";
+  for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
+    if (m.timing && !include_timing) continue;
+    out << ',' << m.name << "_mean," << m.name << "_ci95," << m.name << "_n";
+  }
+  out << '\n';
+  for (const EmbodiedGroupRow& row : rows) {
+    out << row.planner << ',' << row.scene_set << ',' << GroupLabel(row) << ',' << row.episodes
+        << ',' << row.failed;
+    for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
+      if (m.timing && !include_timing) continue;
+      const MetricSummary& s = Get(row, m.name);
+      out << ',' << (s.n > 0 ? Format(s.mean, 6) : "") << ',' << (s.n > 1 ? Format(s.ci95, 6) : "")
+          << ',' << s.n;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+namespace {
+
+std::string Table(const std::vector<EmbodiedGroupRow>& rows,
+                  const std::vector<std::string>& metrics) {
+  const bool by_nr =
+      std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.n_robots > 0; });
+  const bool by_set =
+      std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.scene_set != "all"; });
+  std::ostringstream out;
+  out << "| planner |" << (by_nr ? " N_r |" : "") << (by_set ? " scenes |" : "")
+      << " episodes (failed) |";
+  std::string rule = "|---|" + std::string(by_nr ? "---|" : "") + (by_set ? "---|" : "") + "---|";
+  for (const std::string& name : metrics) {
+    for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
+      if (m.name == name) out << ' ' << m.label << " |";
+    }
+    rule += "---|";
+  }
+  out << '\n' << rule << '\n';
+  for (const EmbodiedGroupRow& row : rows) {
+    out << "| " << row.planner << " |";
+    if (by_nr) out << ' ' << GroupLabel(row) << " |";
+    if (by_set) out << ' ' << row.scene_set << " |";
+    out << ' ' << row.episodes << " (" << row.failed << ") |";
+    for (const std::string& name : metrics) out << ' ' << MeanCi(Get(row, name)) << " |";
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string EmbodiedMainTableMarkdown(const std::vector<EmbodiedGroupRow>& rows) {
+  return Table(rows, {"success", "contacts", "contacts_entity", "contacts_robot", "contacts_wall",
+                      "margin_breach_rate", "svr", "pir", "mean_tracking_error", "latency_mean_ms",
+                      "deadline_miss_rate"});
+}
+
+std::string FeasibilityMarkdown(const std::vector<EmbodiedGroupRow>& rows) {
+  return Table(rows, {"plan_speed_violation_rate", "plan_lateral_violation_rate",
+                      "plan_yaw_rate_violation_rate", "speed_violation_rate",
+                      "lateral_violation_rate", "yaw_rate_violation_rate", "max_lateral_slip",
+                      "max_yaw_rate", "mean_tracking_error", "max_tracking_error"});
+}
+
+void WriteEmbodiedReports(const std::vector<Json>& results, const std::string& out_dir,
+                          const std::string& title) {
+  std::filesystem::create_directories(out_dir);
+  const auto by_planner = AggregateEmbodied(results, EmbodiedGrouping::kPlanner);
+  const auto by_nr = AggregateEmbodied(results, EmbodiedGrouping::kPlannerRobots);
+  const auto by_set = AggregateEmbodied(results, EmbodiedGrouping::kPlannerSceneSet);
+  WriteFileAtomically(out_dir + "/embodied_by_planner.csv", EmbodiedCsv(by_planner));
+  WriteFileAtomically(out_dir + "/embodied_by_planner_nr.csv", EmbodiedCsv(by_nr));
+  WriteFileAtomically(out_dir + "/embodied_by_planner_set.csv", EmbodiedCsv(by_set));
+  std::ostringstream md;
+  md << "# Embodied suite: " << title << "\n\n"
+     << results.size() << " episodes. Mean ± 95% Student-t confidence half-width over episodes; "
+     << "robot metrics are averaged over the robots of an episode first. Failed episodes count "
+     << "as unsuccessful and are left out of every other metric.\n\n"
+     << "## Main embodied table\n\n"
+     << EmbodiedMainTableMarkdown(by_planner) << "\n## Feasibility report\n\n"
+     << "Plan violation rates: share of planned steps over v_max, v_lat_max or omega_max (SPEC "
+     << "section 3, as planned); executed rates: share of 50 Hz control ticks.\n\n"
+     << FeasibilityMarkdown(by_planner) << "\n## By N_r\n\n"
+     << EmbodiedMainTableMarkdown(by_nr) << "\n## By scene set\n\n"
+     << EmbodiedMainTableMarkdown(by_set) << "\n## Feasibility by N_r\n\n"
+     << FeasibilityMarkdown(by_nr);
+  WriteFileAtomically(out_dir + "/embodied.md", md.str());
+}
+
+}  // namespace sage

@@ -1,0 +1,86 @@
+// The embodied suite (issue 7): every planner executed closed loop in MuJoCo on generated
+// (controlled, SocialGym-style) scenes and SDD replays, one cell = one episode = one JSON result.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "experiments/lib/planner_factory.h"
+#include "experiments/lib/shard_runner.h"
+#include "harness/episode.h"
+#include "mjcf/scenario.h"
+#include "sage_core/planner.h"
+
+namespace sage {
+
+// Every problem with a suite file, as one line: "<file>: <field>: <what>".
+class EmbodiedConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// The planners of the suite: PlannerNames() plus "sage_open_loop" (SAGE's first plan executed
+// without replanning, which separates planning from replanning).
+const std::vector<std::string>& EmbodiedPlannerNames();
+bool IsSagePlanner(const std::string& name);
+
+struct EmbodiedSuiteConfig {
+  std::string name;
+  std::vector<std::string> planners;
+  std::vector<std::string> scene_sets;  // "controlled", "socialgym", "sdd"
+  std::vector<int> robots;              // N_r
+  std::vector<int> seeds;               // episode index of the generated sets; window pick of SDD
+  double duration = 20.0;               // s per generated episode
+  int entities = 12;                    // N_e requested of the generator
+  uint64_t generator_seed = 0;
+  double sdd_duration = 12.0;  // s per SDD replay
+  int sdd_max_entities = 12;
+  std::vector<std::string> sdd_files;  // relative to the data root; seed picks seed % size
+  int samples = 20;                    // SAGE
+  int stride = 10;
+  double lambda = 0.05;
+  double deadline = kStepDt;  // wall seconds before a plan counts as a miss
+};
+
+// Throws EmbodiedConfigError. Unknown keys are refused (a typo must not silently mean default).
+EmbodiedSuiteConfig ParseEmbodiedSuiteConfig(const std::string& json_text,
+                                             const std::string& source);
+EmbodiedSuiteConfig LoadEmbodiedSuiteConfig(const std::string& path);
+
+// planner x scene set x N_r x seed, in that nesting order; key "<planner>.<set>.nr<N>.s<seed>".
+// SAGE cells carry the checkpoint's SHA-256 in their config, so results from another checkpoint
+// are refused at merge time instead of being mixed; it must be non-empty when the suite has a
+// SAGE planner (throws EmbodiedConfigError).
+std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
+                                     const std::string& checkpoint_sha256);
+
+// The scenario a cell runs (generator episode or SDD replay), its duration already set.
+// Throws on generator or data errors (the caller records them as a failed cell).
+Scenario EmbodiedCellScenario(const nlohmann::json& cell_config, const std::string& data_root);
+
+struct EmbodiedRunContext {
+  std::string checkpoint;    // SAGE planners
+  std::string data_root;     // holds sdd/
+  std::string episodes_dir;  // each episode's logs in <episodes_dir>/<key>/
+  int threads = 1;           // planner threads (PlannerChoice::threads)
+  // Builds the planner of a cell; defaults to MakePlanner. Tests inject failing planners.
+  std::function<std::unique_ptr<Planner>(const PlannerChoice&)> make_planner;
+};
+
+// Runs one cell: builds the scene and planner, runs the episode, returns its metrics (see
+// EpisodeResultJson). A scene that cannot be built or an episode that fails is a result with
+// "status": "failed" and "failure"; a planner that cannot be built (bad checkpoint) throws.
+// Tracking error comes from TrackingErrorHook (tracking_error_hook.h), not the harness's.
+nlohmann::json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context);
+
+// Per-robot metrics, the planner statistics and "episode": robot means that the aggregate
+// reads. Every number is finite; not-applicable values (no entity in range, no robot reached
+// its goal) are null.
+nlohmann::json EpisodeResultJson(const EpisodeResult& result, const Scenario& scenario);
+
+}  // namespace sage

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Records the paper's four qualitative cases and one SDD replay closed loop with SAGE
+# (guided plans green, the unguided samples of the same step drawn in red beside them with
+# --show-unguided), writes each episode.mp4 under runs/embodied_videos/<case>/ and one PNG still
+# per case (640x480, at most 250 KB) under docs/embodied/.
+#
+#   scripts/embodied_videos.sh [checkpoint] [build dir]
+#
+# Defaults: checkpoints/sage_sim_cpu.ckpt (runs/train_sim_cpu/model.ckpt while it is not
+# shipped) and build/. Set STILL_AT=<seconds> to choose the still's time (default 6 s) and
+# THREADS=<n> for the planner's CPU threads (default 1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+checkpoint="${1:-checkpoints/sage_sim_cpu.ckpt}"
+if [[ ! -f "$checkpoint" && -z "${1:-}" && -f runs/train_sim_cpu/model.ckpt ]]; then
+  checkpoint=runs/train_sim_cpu/model.ckpt
+fi
+build="${2:-build}"
+run="$build/experiments/sage_run"
+[[ -f "$checkpoint" ]] || { echo "embodied_videos.sh: $checkpoint: no such checkpoint" >&2; exit 2; }
+[[ -x "$run" ]] || { echo "embodied_videos.sh: $run: not built (cmake --build $build --target sage_run)" >&2; exit 2; }
+
+fps=10
+still_at="${STILL_AT:-6}"
+threads="${THREADS:-1}"
+still_frame=$(printf 'frame_%06d.png' $((still_at * fps)))
+out_root=runs/embodied_videos
+mkdir -p "$out_root" docs/embodied
+
+cases=(bottleneck_yielding multi_robot_crossing vehicle_clearance dense_merging sdd_replay)
+for name in "${cases[@]}"; do
+  scenario="mjcf/scenarios/cases/$name.json"
+  out="$out_root/$name"
+  entities=scenario
+  [[ "$name" == sdd_replay ]] && entities=replay
+  echo "== $name"
+  "$run" --scenario "$scenario" --planner sage --checkpoint "$checkpoint" --out "$out" \
+    --entities "$entities" --threads "$threads" --record --show-unguided \
+    --fps "$fps" --width 640 --height 480 --png-every $((still_at * fps)) || {
+    rc=$?
+    # 3: the episode ran and failed (recorded); anything else is an error.
+    [[ $rc -eq 3 ]] || exit $rc
+  }
+  frame="$out/frames/$still_frame"
+  [[ -f "$frame" ]] || frame=$(ls "$out"/frames/frame_*.png | tail -1)
+  still="docs/embodied/$name.png"
+  cp "$frame" "$still"
+  if (( $(stat -c %s "$still") > 250000 )); then
+    # A 256-colour palette keeps the overlays legible and the file small.
+    ffmpeg -loglevel error -y -i "$frame" -vf "split[a][b];[a]palettegen=max_colors=256[p];[b][p]paletteuse" \
+      "$still"
+  fi
+  echo "$still: $(stat -c %s "$still") bytes; video $out/episode.mp4"
+done

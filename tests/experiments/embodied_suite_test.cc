@@ -1,0 +1,251 @@
+// The embodied suite: config parsing, cells, one closed-loop episode per planner with finite
+// metrics, SDD replays whose robots replace proxy agents, and failing planners recorded as such.
+#include "experiments/lib/embodied_suite.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "embodied_test_util.h"
+#include "experiments/lib/embodied_aggregate.h"
+#include "experiments/lib/sdd_replay_scenario.h"
+#include "experiments/lib/tracking_error_hook.h"
+#include "sage_core/data/sdd_box_sizes.h"
+#include "sage_core/data/sdd_reader.h"
+#include "sage_core/planners/constant_velocity.h"
+
+namespace sage {
+namespace {
+
+using testing::EmbodiedTempDir;
+using testing::ExpectFinite;
+using testing::SmokeContext;
+using testing::SmokeSuite;
+
+// Values that are not applicable in some episodes (no reached goal, nobody in range).
+const std::set<std::string> kNullable = {"time_to_goal", "min_entity_distance",
+                                         "min_entity_clearance", "min_robot_distance",
+                                         "min_wall_clearance"};
+
+std::string ConfigError(const std::string& text) {
+  try {
+    ParseEmbodiedSuiteConfig(text, "suite.json");
+  } catch (const EmbodiedConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(EmbodiedSuiteTest, SmokeConfigGivesEveryCellAndBadFieldsAreNamed) {
+  const EmbodiedSuiteConfig c = SmokeSuite();
+  EXPECT_EQ(c.planners.size(), 6u);
+  EXPECT_THROW(EmbodiedCells(c, ""), EmbodiedConfigError);  // SAGE needs a checkpoint
+  const std::vector<TableCell> cells = EmbodiedCells(c, "abc");
+  ASSERT_EQ(cells.size(), 6u * 2 * 2 * 1);
+  EXPECT_EQ(cells[0].key, "sage.controlled.nr1.s0");
+  EXPECT_EQ(cells[0].config["checkpoint_sha256"], "abc");
+  EXPECT_EQ(cells[2].key, "sage.sdd.nr1.s0");
+  EXPECT_EQ(cells[2].config["sdd_file"], "sdd/from_raw/gates_video2.csv");
+  EXPECT_FALSE(cells.back().config.contains("checkpoint_sha256"));  // social_force
+
+  const std::string ok =
+      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["social_force"],
+          "scene_sets": ["controlled"], "robots": [1], "seeds": [0])";
+  EXPECT_EQ(ConfigError(ok + "}"), "no error");
+  EXPECT_EQ(ConfigError(ok + R"(, "durration": 3})"), "suite.json: durration: unknown field");
+  EXPECT_EQ(ConfigError(ok + R"(, "duration": -1})"),
+            "suite.json: duration: -1 is outside [0.4, 600]");
+  EXPECT_NE(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["magic"],
+                           "scene_sets": ["controlled"], "robots": [1], "seeds": [0]})")
+                .find("suite.json: planners[0]: unknown 'magic'"),
+            std::string::npos);
+  EXPECT_NE(ConfigError("{").find("suite.json: (top level): not valid JSON"), std::string::npos);
+  EXPECT_EQ(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage"],
+                           "scene_sets": ["sdd"], "robots": [1], "seeds": [0]})"),
+            "suite.json: sdd: missing (scene_sets has \"sdd\")");
+  EXPECT_EQ(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage"],
+                           "scene_sets": ["controlled"], "robots": [0], "seeds": [0]})"),
+            "suite.json: robots[0]: 0 is outside [1, 64]");
+}
+
+TEST(EmbodiedSuiteTest, EveryPlannerRunsATinyClosedLoopEpisodeWithFiniteMetrics) {
+  const std::string out = EmbodiedTempDir("planners");
+  const EmbodiedRunContext context = SmokeContext(out);
+  for (const TableCell& cell : EmbodiedCells(SmokeSuite(), "sha")) {
+    if (cell.config["scene_set"] != "controlled" || cell.config["n_robots"] != 2) continue;
+    SCOPED_TRACE(cell.key);
+    const nlohmann::json r = RunEmbodiedCell(cell, context);
+    ASSERT_EQ(r["status"], "completed") << r.dump();
+    ExpectFinite(r, kNullable);
+    ASSERT_EQ(r["robots"].size(), 2u);
+    EXPECT_NEAR(r["sim_time"].get<double>(), 2.0, 1e-9);
+    const int calls = r["planner_stats"]["calls"];
+    // Replanning every 0.4 s over 2 s plans at t = 0, 0.4, ..., 2.0; open loop plans once.
+    EXPECT_EQ(calls, cell.config["planner"] == "sage_open_loop" ? 1 : 6);
+    EXPECT_GT(r["robots"][0]["planned_steps"].get<int>(), 0);
+    EXPECT_GT(r["robots"][0]["tracking_samples"].get<int>(), 0);
+    for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
+      ASSERT_TRUE(r["episode"].contains(m.name)) << m.name;
+      if (!kNullable.count(m.name)) {
+        EXPECT_TRUE(r["episode"][m.name].is_number()) << m.name;
+      }
+    }
+    EXPECT_TRUE(std::filesystem::exists(out + "/episodes/" + cell.key + "/summary.json"));
+  }
+}
+
+TEST(EmbodiedSuiteTest, SddReplayRobotsReplaceMovingProxiesAndEntitiesReplay) {
+  const std::string root = SAGE_SOURCE_DIR "/data";
+  const Recording recording = LoadSddRecording(
+      root + "/sdd/from_raw/gates_video2.csv", "sdd/from_raw/gates_video2.csv", SddProtocol::kRaw,
+      SddBoxSizes::Load(root + "/sdd/from_raw/track_box_sizes.csv"));
+  SddReplayOptions options;
+  options.num_robots = 3;
+  options.seed = 4;
+  options.duration = 8.0;
+  const Scenario s = SddReplayScenario(recording, options);
+  ASSERT_EQ(s.robots.size(), 3u);
+  EXPECT_EQ(s.profile.name, "sdd");
+  EXPECT_GT(s.entities.size(), 0u);
+  EXPECT_LE(s.entities.size(), 12u);
+  const Layout layout = MakeLayout(s.layout);
+  for (const RobotSpec& r : s.robots) {
+    // Goal = the proxy's position 12 steps (4.8 s) after t0, which is the robot's start.
+    ASSERT_TRUE(r.expert.has_value());
+    ASSERT_EQ(r.expert->points.size(), 13u);
+    EXPECT_EQ(r.expert->points.front(), r.start);
+    EXPECT_EQ(r.expert->points.back(), r.goal);
+    EXPECT_GE((r.goal - r.start).norm(), options.min_travel);
+    EXPECT_TRUE(layout.IsFree(r.start, 0.4));
+    EXPECT_TRUE(layout.IsFree(r.goal, 0.4));
+  }
+  for (const EntitySpec& e : s.entities) {
+    ASSERT_TRUE(e.trajectory.has_value());
+    EXPECT_FALSE(e.behaviour.has_value());
+    EXPECT_LE(e.trajectory->EndTime(), options.duration + 1e-9);
+    for (const auto& p : e.trajectory->points) EXPECT_TRUE(layout.IsFree(p, 0.0));
+  }
+  // Deterministic per seed; another seed picks another window.
+  EXPECT_EQ(ScenarioToJson(SddReplayScenario(recording, options)), ScenarioToJson(s));
+  options.seed = 5;
+  EXPECT_NE(ScenarioToJson(SddReplayScenario(recording, options)), ScenarioToJson(s));
+  options.num_robots = 400;
+  EXPECT_THROW(SddReplayScenario(recording, options), SddReplayError);
+}
+
+Scenario OpenArena() {
+  Scenario s;
+  s.name = "open";
+  s.seed = 3;
+  s.duration = 2.0;
+  s.layout.type = LayoutType::kOpen;
+  RobotSpec robot;
+  robot.name = "r0";
+  robot.start = {-5.0, 0.0};
+  robot.goal = {5.0, 0.0};
+  s.robots.push_back(robot);
+  return s;
+}
+
+TEST(EmbodiedSuiteTest, TrackingErrorHookComparesEveryPlanBeforeItsSuccessor) {
+  const Scenario scenario = OpenArena();
+  ConstantVelocityOptions options;
+  options.mode = ConstantVelocityOptions::Mode::kTowardGoal;
+  options.cruise_speed = 1.0;
+  const std::string out = EmbodiedTempDir("tracking");
+  {
+    // Open loop the harness compares too: both must agree on every step of the single plan.
+    ConstantVelocityPlanner planner(options);
+    EpisodeConfig config;
+    config.open_loop = true;
+    config.stop_when_done = false;
+    TrackingErrorHook hook(0.02);
+    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/open", &hook);
+    ASSERT_FALSE(r.failed) << r.failure;
+    const TrackingErrorStats s = hook.Stats().at(0);
+    EXPECT_EQ(s.samples, 5);  // steps at 0.4, ..., 2.0 s
+    EXPECT_EQ(s.samples, r.robots[0].tracking_samples);
+    EXPECT_NEAR(s.mean, r.robots[0].mean_tracking_error, 1e-12);
+    EXPECT_NEAR(s.max, r.robots[0].max_tracking_error, 1e-12);
+    // A robot starting from rest lags a plan that starts at 1 m/s.
+    EXPECT_GT(s.max, 0.01);
+  }
+  {
+    // Closed loop: plans at 0, 0.4, ..., 2.0 s; each but the last has its first step compared.
+    ConstantVelocityPlanner planner(options);
+    EpisodeConfig config;
+    config.stop_when_done = false;
+    TrackingErrorHook hook(0.02);
+    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/closed", &hook);
+    ASSERT_FALSE(r.failed) << r.failure;
+    EXPECT_EQ(r.planner.calls, 6);
+    const TrackingErrorStats s = hook.Stats().at(0);
+    EXPECT_EQ(s.samples, 5);
+    EXPECT_GT(s.mean, 0.0);
+    EXPECT_LT(s.mean, 0.4);  // a one-step (0.4 s, 0.4 m) lag at most
+  }
+}
+
+class ThrowingPlanner : public Planner {
+ public:
+  std::string Name() const override { return "throwing"; }
+  PlanSet Plan(const Observation&, uint64_t) override { throw std::runtime_error("out of ideas"); }
+};
+
+class NanPlanner : public Planner {
+ public:
+  std::string Name() const override { return "nan"; }
+  PlanSet Plan(const Observation& o, uint64_t) override {
+    PlanSet p;
+    VelocitySequence v;
+    v.fill(Eigen::Vector2d(0.5, 0.0));
+    v[3].x() = std::numeric_limits<double>::quiet_NaN();
+    p.chosen.assign(o.robots.size(), v);
+    p.robot_samples = {p.chosen};
+    return p;
+  }
+};
+
+TEST(EmbodiedSuiteTest, APlannerThatThrowsOrReturnsNanIsAFailedEpisodeAndTheRunGoesOn) {
+  const std::string out = EmbodiedTempDir("failing");
+  EmbodiedRunContext context = SmokeContext(out);
+  context.make_planner = [](const PlannerChoice& choice) -> std::unique_ptr<Planner> {
+    if (choice.name == "constant_velocity") return std::make_unique<ThrowingPlanner>();
+    if (choice.name == "social_force") return std::make_unique<NanPlanner>();
+    return MakePlanner(choice);
+  };
+  std::vector<TableCell> cells;
+  for (const TableCell& cell : EmbodiedCells(SmokeSuite(), "sha")) {
+    if (cell.config["scene_set"] == "controlled" && cell.config["n_robots"] == 1 &&
+        !IsSagePlanner(cell.config["planner"])) {
+      cells.push_back(cell);
+    }
+  }
+  ASSERT_EQ(cells.size(), 3u);  // constant_velocity, constant_velocity_goal, social_force
+  const ShardRunReport report = RunShard(cells, {0, 1}, {out, false, "t"}, [&](const TableCell& c) {
+    return RunEmbodiedCell(c, context);
+  });
+  EXPECT_EQ(report.ran, 3);
+  const std::vector<nlohmann::json> results = CollectCellResults(cells, out);
+  EXPECT_EQ(results[0]["status"], "failed");
+  EXPECT_NE(results[0]["failure"].get<std::string>().find("planner throwing: out of ideas"),
+            std::string::npos)
+      << results[0]["failure"];
+  EXPECT_EQ(results[1]["status"], "completed");
+  EXPECT_EQ(results[2]["status"], "failed");
+  EXPECT_NE(results[2]["failure"].get<std::string>().find("non-finite velocity (robot 0, step 4)"),
+            std::string::npos)
+      << results[2]["failure"];
+  for (const auto& r : results) ExpectFinite(r, kNullable);
+  const auto rows = AggregateEmbodied(results, EmbodiedGrouping::kPlanner);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].failed, 1);
+  EXPECT_EQ(rows[0].metrics.at("success").n, 1);
+  EXPECT_EQ(rows[0].metrics.at("success").mean, 0.0);
+  EXPECT_EQ(rows[0].metrics.at("svr").n, 0);  // a failed episode has no other metric
+  EXPECT_EQ(rows[1].failed, 0);
+}
+
+}  // namespace
+}  // namespace sage
