@@ -177,8 +177,13 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
       throw ModelError("checkpoint " + ckpt + ": field 'data_hash' is " + loaded.meta.data_hash +
                        ", this run's data hashes to " + data_.hash);
     }
-    const nlohmann::json stored = loaded.meta.training.value("config", nlohmann::json());
-    const std::string diff = FirstConfigDifference(stored, run_config);
+    // Only `epochs` may change: the learning rate is constant and the data order depends on
+    // (seed, epoch) alone, so a run extended to more epochs equals one configured with them.
+    nlohmann::json stored = loaded.meta.training.value("config", nlohmann::json());
+    nlohmann::json current = run_config;
+    stored.erase("epochs");
+    current.erase("epochs");
+    const std::string diff = FirstConfigDifference(stored, current);
     if (!diff.empty()) {
       throw ModelError("checkpoint " + ckpt + ": config field '" + diff +
                        "' differs from this run's config");

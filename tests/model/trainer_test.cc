@@ -80,6 +80,26 @@ TEST(TrainerTest, ResumedRunEqualsUninterruptedRunBitForBit) {
   fs::remove_all(resumed);
 }
 
+TEST(TrainerTest, AFinishedRunExtendedToMoreEpochsEqualsTheLongerRun) {
+  TrainConfig config = SmallTraining();
+  const TrainingData data = LoadTrainingData(config.data);
+  const fs::path straight = TempDir("long"), extended = TempDir("extended");
+  Trainer a(config, data, straight.string());
+  a.Run();
+  config.epochs = 1;
+  EXPECT_EQ(Trainer(config, data, extended.string()).Run().steps, 5);
+  config.epochs = 2;
+  Trainer b(config, data, extended.string());
+  const TrainSummary sb = b.Run();
+  EXPECT_TRUE(sb.resumed);
+  EXPECT_EQ(sb.steps_this_run, 5);
+  for (const auto& p : a.model()->named_parameters()) {
+    EXPECT_TRUE(torch::equal(p.value(), b.model()->named_parameters()[p.key()])) << p.key();
+  }
+  fs::remove_all(straight);
+  fs::remove_all(extended);
+}
+
 TEST(TrainerTest, ResumeWithAnotherConfigNamesTheField) {
   TrainConfig config = SmallTraining();
   const TrainingData data = LoadTrainingData(config.data);
