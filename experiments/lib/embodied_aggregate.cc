@@ -142,6 +142,11 @@ std::vector<EmbodiedGroupRow> AggregateEmbodied(const std::vector<Json>& results
     std::tie(row.planner, row.scene_set, row.n_robots) = k;
     std::map<std::string, std::vector<double>> values;
     for (const Json* r : members[k]) {
+      if ((*r)["status"] == "failed" &&
+          r->value("failure", std::string()).rfind("scene: ", 0) == 0) {
+        ++row.no_scene;  // N_r proxies that the data cannot give are no planner's failure
+        continue;
+      }
       ++row.episodes;
       if ((*r)["status"] == "failed") {
         ++row.failed;
@@ -168,7 +173,7 @@ std::vector<EmbodiedGroupRow> AggregateEmbodied(const std::vector<Json>& results
 
 std::string EmbodiedCsv(const std::vector<EmbodiedGroupRow>& rows, bool include_timing) {
   std::ostringstream out;
-  out << "planner,scene_set,n_robots,episodes,failed";
+  out << "planner,scene_set,n_robots,episodes,failed,no_scene";
   for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
     if (m.timing && !include_timing) continue;
     out << ',' << m.name << "_mean," << m.name << "_ci95," << m.name << "_n";
@@ -176,7 +181,7 @@ std::string EmbodiedCsv(const std::vector<EmbodiedGroupRow>& rows, bool include_
   out << '\n';
   for (const EmbodiedGroupRow& row : rows) {
     out << row.planner << ',' << row.scene_set << ',' << GroupLabel(row) << ',' << row.episodes
-        << ',' << row.failed;
+        << ',' << row.failed << ',' << row.no_scene;
     for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
       if (m.timing && !include_timing) continue;
       const MetricSummary& s = Get(row, m.name);
@@ -211,7 +216,7 @@ std::string Table(const std::vector<EmbodiedGroupRow>& rows,
     out << "| " << row.planner << " |";
     if (by_nr) out << ' ' << GroupLabel(row) << " |";
     if (by_set) out << ' ' << row.scene_set << " |";
-    out << ' ' << row.episodes << " (" << row.failed << ") |";
+    out << ' ' << row.episodes << " (" << row.failed << ")" << (row.no_scene ? "*" : "") << " |";
     for (const std::string& name : metrics) out << ' ' << MeanCi(Get(row, name)) << " |";
     out << '\n';
   }
@@ -246,7 +251,9 @@ void WriteEmbodiedReports(const std::vector<Json>& results, const std::string& o
   md << "# Embodied suite: " << title << "\n\n"
      << results.size() << " episodes. Mean ± 95% Student-t confidence half-width over episodes; "
      << "robot metrics are averaged over the robots of an episode first. Failed episodes count "
-     << "as unsuccessful and are left out of every other metric.\n\n"
+     << "as unsuccessful and are left out of every other metric. * marks groups with cells whose "
+     << "scene could not be built (e.g. no SDD window with N_r moving proxies that start clear of "
+     << "each other); those cells are not episodes and are not counted.\n\n"
      << "## Main embodied table\n\n"
      << EmbodiedMainTableMarkdown(by_planner) << "\n## Feasibility report\n\n"
      << "Plan violation rates: share of planned steps over v_max, v_lat_max or omega_max (SPEC "

@@ -33,7 +33,8 @@ struct EmbodiedGroupRow {
   std::string scene_set = "all";
   int n_robots = 0;  // 0: all
   int episodes = 0;
-  int failed = 0;  // count as unsuccessful; their other metrics are left out
+  int failed = 0;    // count as unsuccessful; their other metrics are left out
+  int no_scene = 0;  // cells whose scene could not be built ("scene: ..."): not episodes at all
   std::map<std::string, MetricSummary> metrics;
 };
 

@@ -45,18 +45,22 @@ nlohmann::json Result(const std::string& key, const std::string& planner, int n_
 }
 
 TEST(EmbodiedAggregateTest, GroupsCountFailuresAsUnsuccessfulAndSkipNulls) {
-  const std::vector<nlohmann::json> results = {
+  std::vector<nlohmann::json> results = {
       Result("a", "sage", 1, "completed", {{"success", 1.0}, {"svr", 0.2}, {"time_to_goal", 4.0}}),
       Result("b", "sage", 3, "completed",
              {{"success", 0.0}, {"svr", 0.4}, {"time_to_goal", nullptr}}),
       Result("c", "sage", 3, "failed", {{"success", 1.0}, {"svr", 0.9}}),
       Result("d", "social_force", 1, "completed", {{"success", 1.0}, {"svr", 0.1}}),
+      Result("e", "social_force", 1, "failed", nullptr),
   };
+  results[4]["failure"] = "scene: sdd/from_raw/x.csv: no window with 1 moving robot proxies";
   const auto rows = AggregateEmbodied(results, EmbodiedGrouping::kPlanner);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].planner, "sage");
   EXPECT_EQ(rows[0].episodes, 3);
   EXPECT_EQ(rows[0].failed, 1);
+  EXPECT_EQ(rows[1].episodes, 1);  // the cell without a scene is no episode
+  EXPECT_EQ(rows[1].no_scene, 1);
   EXPECT_NEAR(rows[0].metrics.at("success").mean, 1.0 / 3.0, 1e-12);  // the failure counts as 0
   EXPECT_EQ(rows[0].metrics.at("svr").n, 2);                          // the failure is left out
   EXPECT_NEAR(rows[0].metrics.at("svr").mean, 0.3, 1e-12);
@@ -70,7 +74,7 @@ TEST(EmbodiedAggregateTest, GroupsCountFailuresAsUnsuccessfulAndSkipNulls) {
   EXPECT_NE(md.find("| sage | 3 (1) | 0.333 ± "), std::string::npos) << md;
   const std::string csv = EmbodiedCsv(rows, false);
   EXPECT_EQ(csv.find("latency"), std::string::npos);
-  EXPECT_NE(csv.find("\nsocial_force,all,all,1,0,1.000000,,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nsocial_force,all,all,1,0,1,1.000000,,1,"), std::string::npos) << csv;
   EXPECT_THROW(
       AggregateEmbodied({{{"key", "x"}, {"status", "completed"}}}, EmbodiedGrouping::kPlanner),
       std::runtime_error);
