@@ -272,6 +272,11 @@ void EpisodeRunner::ControlTick(double t) {
     observer_->Record(poses_, entities_->states());
     next_sample_ += kStepDt;
   }
+  // Tracking is scored against the plan in force before a replan replaces it: with replanning
+  // every 0.4 s, a plan's first step ends exactly when its successor is issued.
+  for (size_t j = 0; j < index_.robots.size(); ++j) {
+    metrics_->Track(static_cast<int>(j), t, tick_.robots[j].pose.position);
+  }
   const bool replan_due = config_.open_loop ? plan_index_ == 0 : t + eps >= next_replan_;
   if (replan_due) {
     Replan(t);
@@ -285,7 +290,6 @@ void EpisodeRunner::ControlTick(double t) {
     r.command = command;  // a robot at its goal brakes: zero wheel speed targets
     data_->ctrl[ids.left_actuator] = command.wheels.left;
     data_->ctrl[ids.right_actuator] = command.wheels.right;
-    metrics_->Track(static_cast<int>(j), t, r.pose.position);
     if (config_.open_loop && !plan_check_[j].steps.empty()) {
       for (PlanStepCheck& step : plan_check_[j].steps) {
         // A tick belongs to the step whose interval (time - dt, time] contains it.

@@ -51,6 +51,9 @@ TEST(EpisodeTest, OpenLayoutReachesGoalInTimeWithoutViolations) {
   EXPECT_LE(m.time_to_goal, bound);
   EXPECT_EQ(TotalViolations(r), 0);
   EXPECT_LT(m.max_lateral_slip, 0.02);  // wheels do not skid on a straight drive
+  // Every plan is scored at its first step (0.4 s), when its successor replaces it: one sample
+  // per plan while driving.
+  EXPECT_GE(m.tracking_samples, 15);
   EXPECT_LT(m.mean_tracking_error, 0.05);
   EXPECT_NEAR(m.path_length, 9.5, 0.6);
 }
