@@ -8,7 +8,8 @@ scripts/setup.sh build
 out="${SAGE_MAIN_OUT:-runs/main}"
 build/experiments/sage_run \
   --scenario mjcf/scenarios/crossing.json \
-  --planner social_force \
+  --planner sage --checkpoint checkpoints/sage_sim_cpu.ckpt \
   --out "$out" \
-  --record --progress
+  --record --progress --threads 1  # one thread: planning is small tensors, and a second thread
+                                   # spinning against a busy core made a plan 10x slower here
 echo "main job: logs, summary and video in $out/ (summary.json, log.jsonl, events.jsonl, episode.mp4)"
