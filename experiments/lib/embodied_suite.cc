@@ -264,7 +264,7 @@ EmbodiedSuiteConfig ParseEmbodiedSuiteConfig(const std::string& json_text,
   Json root;
   try {
     root = Json::parse(json_text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse errors and number overflow (1e999)
     std::string what = e.what();
     std::replace(what.begin(), what.end(), '\n', ' ');
     Fail(source, "(top level)", "not valid JSON: " + what);
