@@ -123,6 +123,55 @@ json ResolvePlanner(json planner, const json& data, const TableSpec& spec,
   return planner;
 }
 
+// The plot's kind and the columns it names, checked before any cell runs.
+void ValidatePlot(const TableSpec& spec) {
+  if (spec.plot.is_null()) return;
+  const std::string& what = spec.source_path;
+  const std::string kind = spec.plot["kind"];
+  auto is_metric = [&](const std::string& name) {
+    for (const TableColumn& c : spec.columns) {
+      if (c.name == name) return true;
+    }
+    return false;
+  };
+  auto is_label = [&](const std::string& name) {
+    for (const std::string& l : spec.label_columns) {
+      if (l == name) return true;
+    }
+    return false;
+  };
+  auto check = [&](const std::string& key, bool label, bool list) {
+    if (!spec.plot.contains(key)) throw TableError(what + ": plot." + key + ": missing");
+    const json& v = spec.plot[key];
+    const json items = list ? v : json::array({v});
+    if (list && !v.is_array()) throw TableError(what + ": plot." + key + ": must be a list");
+    for (const json& item : items) {
+      if (!item.is_string() || (label ? !is_label(item) : !is_metric(item))) {
+        throw TableError(what + ": plot." + key + ": '" + item.dump() + "' is not a " +
+                         (label ? "label" : "metric") + " column of the table");
+      }
+    }
+  };
+  if (kind == "lambda_curves") {
+    check("x", true, false);
+    check("left", false, true);
+    check("right", false, true);
+  } else if (kind == "relative_improvement_bars") {
+    check("group", true, false);
+    check("pair", true, false);
+    check("metrics", false, true);
+    if (spec.plot.contains("higher_is_better")) check("higher_is_better", false, true);
+    for (const char* key : {"baseline", "treated"}) {
+      if (!spec.plot.contains(key) || !spec.plot[key].is_string()) {
+        throw TableError(what + ": plot." + key + ": must be a string");
+      }
+    }
+  } else {
+    throw TableError(what + ": plot.kind: unknown '" + kind +
+                     "' (lambda_curves, relative_improvement_bars)");
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& TableNames() {
@@ -174,7 +223,7 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
   if (root.contains("plot")) {
     spec.plot = root["plot"];
     f.Accept("plot");
-    if (!spec.plot.is_object() || !spec.plot.contains("kind")) {
+    if (!spec.plot.is_object() || !spec.plot.contains("kind") || !spec.plot["kind"].is_string()) {
       throw TableError(what + ": plot: must be an object with a \"kind\"");
     }
   }
@@ -249,6 +298,7 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
     spec.rows.push_back(std::move(row));
   }
   f.RejectUnknown();
+  ValidatePlot(spec);
   return spec;
 }
 

@@ -264,6 +264,12 @@ TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
   j = good;
   j["extra"] = 1;
   expect_error(j, "extra");
+  j = good;
+  j["plot"] = {{"kind", "pie"}};
+  expect_error(j, "plot.kind");
+  j = good;
+  j["plot"] = {{"kind", "lambda_curves"}, {"x", "Method"}, {"left", {"CR"}}, {"right", {"ADE"}}};
+  expect_error(j, "plot.right");
   EXPECT_THROW(LoadTableSpec(kConfigDir + "/no_such_table.json"), TableError);
 }
 
