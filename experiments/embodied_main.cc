@@ -84,10 +84,16 @@ int main(int argc, char** argv) {
     }
     const std::vector<nlohmann::json> results = sage::CollectCellResults(cells, out_dir);
     sage::WriteEmbodiedReports(results, out_dir, config.name);
-    int failed = 0;
-    for (const auto& r : results) failed += r["status"] == "failed";
-    std::printf("%zu cells (%d failed episodes): tables in %s/embodied.md and %s/embodied_*.csv\n",
-                results.size(), failed, out_dir.c_str(), out_dir.c_str());
+    int failed = 0, no_scene = 0;
+    for (const auto& r : results) {
+      if (r["status"] != "failed") continue;
+      const bool scene = r.value("failure", std::string()).rfind("scene: ", 0) == 0;
+      ++(scene ? no_scene : failed);
+    }
+    std::printf(
+        "%zu cells (%d failed episodes, %d without a scene): tables in %s/embodied.md and "
+        "%s/embodied_*.csv\n",
+        results.size(), failed, no_scene, out_dir.c_str(), out_dir.c_str());
     return 0;
   } catch (const sage::EmbodiedConfigError& e) {
     return Error(e.what(), kBadInput);

@@ -40,10 +40,12 @@ plot_cmd() {  # $1: column of the mean
   echo "$cmd"
 }
 
+title=$(basename "$run")
+title=${title//_/ }
 gnuplot <<GP
 set terminal pngcairo size 960,720 font ",10"
 set output "$out/by_nr.png"
-set multiplot layout 2,2 title "Embodied suite ($(basename "$run")): mean and 95% CI over episodes"
+set multiplot layout 2,2 title "Embodied suite ${title}: mean and 95% CI over episodes"
 set xlabel "N_r"
 set key top left font ",8"
 set grid
