@@ -356,8 +356,15 @@ TableFiles WriteTableOutputs(const TableSpec& spec, const std::vector<RowValues>
     for (const auto& rule : r.subset_rules) rules.insert(rule);
   }
   md << "Evaluated " << windows << " of " << total << " windows (summed over cells)";
-  if (spec.subset > 0) {
-    md << "; deterministic subset of at most " << spec.subset << " windows per cell:";
+  std::set<int> subsets;
+  for (const TableRow& row : spec.rows) {
+    for (const json& part : row.parts) subsets.insert(part.at("subset").get<int>());
+  }
+  subsets.erase(0);
+  if (!subsets.empty()) {
+    md << "; deterministic subsets (at most";
+    for (const int s : subsets) md << (s == *subsets.begin() ? " " : " or ") << s;
+    md << " windows per cell):";
     int shown = 0;
     for (const auto& rule : rules) {
       if (shown++ == 6) {
