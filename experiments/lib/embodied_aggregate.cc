@@ -249,7 +249,7 @@ void WriteEmbodiedReports(const std::vector<Json>& results, const std::string& o
   WriteFileAtomically(out_dir + "/embodied_by_planner_set.csv", EmbodiedCsv(by_set));
   std::ostringstream md;
   md << "# Embodied suite: " << title << "\n\n"
-     << results.size() << " episodes. Mean ± 95% Student-t confidence half-width over episodes; "
+     << results.size() << " cells. Mean ± 95% Student-t confidence half-width over episodes; "
      << "robot metrics are averaged over the robots of an episode first. Failed episodes count "
      << "as unsuccessful and are left out of every other metric. * marks groups with cells whose "
      << "scene could not be built (e.g. no SDD window with N_r moving proxies that start clear of "
