@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Records the paper's four qualitative cases and one SDD replay closed loop with SAGE
-# (guided plans green, the unguided samples of the same step drawn in red beside them with
+# (guided samples blue, the unguided samples of the same step drawn in red beside them with
 # --show-unguided), writes each episode.mp4 under runs/embodied_videos/<case>/ and one PNG still
 # per case (640x480, at most 250 KB) under docs/embodied/.
 #
