@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include "controllers/velocity_kinematics.h"
 #include "mjcf/safety_profile.h"
 
 namespace sage {
@@ -45,10 +46,9 @@ struct EnergyContext {
   double dt = 0.4;
 };
 
-// epsilon of the heading theta = atan2(v_y, v_x + eps) (SPEC section 3): a
-// standing robot faces +x. Shared with the metrics so that SVR and J_soc agree
-// on the heading.
-inline constexpr double kHeadingEpsilon = 1e-6;
+// kHeadingEpsilon, the epsilon of theta = atan2(v_y, v_x + eps) (SPEC section 3), comes from
+// controllers/velocity_kinematics.h, so that J_soc, the metrics' SVR and the harness's
+// kinematics agree on the heading (and a file may include both headers).
 
 // Squared-distance floor under every square root (distances, speeds): sqrt(d^2
 // + floor) has a finite (zero) derivative at d = 0 where |d| has none, and

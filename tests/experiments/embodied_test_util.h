@@ -26,9 +26,7 @@ inline std::string EmbodiedTempDir(const std::string& name) {
   return dir.string();
 }
 
-// An untrained small SAGE checkpoint, written once per process (embodied_tiny_model_test.cc:
-// the model headers cannot share a translation unit with the harness headers, which define
-// kHeadingEpsilon again).
+// An untrained small SAGE checkpoint, written once per process (embodied_tiny_model_test.cc).
 const std::string& TinyCheckpoint();
 
 inline EmbodiedSuiteConfig SmokeSuite() {
