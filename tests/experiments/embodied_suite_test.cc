@@ -184,6 +184,9 @@ TEST(EmbodiedSuiteTest, TrackingErrorHookComparesEveryPlanBeforeItsSuccessor) {
     EXPECT_EQ(s.samples, 5);
     EXPECT_GT(s.mean, 0.0);
     EXPECT_LT(s.mean, 0.4);  // a one-step (0.4 s, 0.4 m) lag at most
+    // The harness scores the outgoing plan before a replan too: both agree closed loop.
+    EXPECT_EQ(s.samples, r.robots[0].tracking_samples);
+    EXPECT_NEAR(s.mean, r.robots[0].mean_tracking_error, 1e-12);
   }
 }
 
