@@ -2,6 +2,7 @@
 // all cells run, every column is filled and finite, the plots are PNGs, and a shard killed
 // mid-run resumes to the same merged table as an uninterrupted run.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +56,9 @@ class TablesSmoke : public ::testing::TestWithParam<std::string> {
  protected:
   static void SetUpTestSuite() {
     ConfigureRuntime(1);
-    root_ = (fs::temp_directory_path() / "sage_tables_smoke").string();
+    // One folder per process: ctest runs the tests of this suite in parallel processes.
+    root_ =
+        (fs::temp_directory_path() / ("sage_tables_smoke." + std::to_string(::getpid()))).string();
     fs::remove_all(root_);
     fs::create_directories(root_);
     checkpoint_ = root_ + "/tiny.ckpt";
@@ -63,6 +66,7 @@ class TablesSmoke : public ::testing::TestWithParam<std::string> {
     SageModel model(testing::SmallConfig());
     SaveCheckpoint(checkpoint_, model, CheckpointMeta{});
   }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
 
   static TableOverrides Tiny() {
     TableOverrides o;
