@@ -14,8 +14,8 @@
 #include "harness/recording/recording_error.h"
 #include "harness/recording_hook.h"
 #include "mjcf/scenario.h"
-#include "sage_core/model/model_error.h"
 #include "sage_core/hash.h"
+#include "sage_core/model/model_error.h"
 #include "sage_core/runtime.h"
 
 namespace {
@@ -38,8 +38,8 @@ void PrintSummary(const sage::EpisodeResult& r) {
     std::printf("planner latency: mean %.1f ms, p95 %.1f ms, max %.1f ms, deadline misses %d\n",
                 r.planner.mean_ms, r.planner.p95_ms, r.planner.max_ms, r.planner.deadline_misses);
   }
-  std::printf("%-6s %-8s %-8s %-9s %-9s %-9s %-8s %-8s\n", "robot", "success", "t_goal",
-              "contacts", "min_dist", "track_err", "svr", "slip_max");
+  std::printf("%-6s %-8s %-8s %-9s %-9s %-9s %-8s %-8s\n", "robot", "success", "t_goal", "contacts",
+              "min_dist", "track_err", "svr", "slip_max");
   for (size_t j = 0; j < r.robots.size(); ++j) {
     const sage::RobotMetrics& m = r.robots[j];
     std::printf("%-6zu %-8s %-8.2f %-9d %-9.3f %-9.3f %-8.3f %-8.3f\n", j,
@@ -185,8 +185,9 @@ int main(int argc, char** argv) {
           st.render_seconds, st.readback_seconds, st.encode_seconds, st.png_seconds,
           record ? "; video " : "", record ? recording.mp4_path.c_str() : "");
     }
-    std::printf("outputs: %s/{scene.xml,log.jsonl,plans.jsonl,events.jsonl,summary.json}\n",
-                out_dir.c_str());
+    std::printf(
+        "outputs: %s/{scene.xml,log.jsonl,robots.csv,plans.jsonl,events.jsonl,summary.json}\n",
+        out_dir.c_str());
     return result.failed ? kEpisodeFailed : 0;
   } catch (const sage::ModelError& e) {
     std::fprintf(stderr, "sage_run: %s\n", e.what());

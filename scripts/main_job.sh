@@ -12,4 +12,4 @@ build/experiments/sage_run \
   --out "$out" \
   --record --progress --threads 1  # one thread: planning is small tensors, and a second thread
                                    # spinning against a busy core made a plan 10x slower here
-echo "main job: logs, summary and video in $out/ (summary.json, log.jsonl, events.jsonl, episode.mp4)"
+echo "main job: logs, summary and video in $out/ (summary.json, log.jsonl, robots.csv, plans.jsonl, events.jsonl, episode.mp4)"
