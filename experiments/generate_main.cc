@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/lib/duration_text.h"
 #include "mjcf/atomic_file.h"
 #include "mjcf/scenario.h"
 #include "sage_core/sim/episode_generator.h"
@@ -63,18 +64,6 @@ std::array<double, 3> ParseMix(const std::string& text) {
   }
   if (n != 3) throw UsageError("--role-mix: expected three shares PHA,HNAA,SSAA");
   return mix;
-}
-
-std::string FormatSeconds(double s) {
-  char buffer[32];
-  if (s >= 3600) {
-    std::snprintf(buffer, sizeof(buffer), "%.1f h", s / 3600);
-  } else if (s >= 60) {
-    std::snprintf(buffer, sizeof(buffer), "%.1f min", s / 60);
-  } else {
-    std::snprintf(buffer, sizeof(buffer), "%.0f s", s);
-  }
-  return buffer;
 }
 
 int Run(int argc, char** argv) {
@@ -172,7 +161,7 @@ int Run(int argc, char** argv) {
         const double rate = (i + 1) / std::max(elapsed, 1e-9);
         std::cerr << "sage_generate: " << (i + 1) << "/" << episodes << " episodes, "
                   << std::lround(rate) << " episodes/s, ETA "
-                  << FormatSeconds((episodes - i - 1) / rate) << std::endl;
+                  << sage::DurationText((episodes - i - 1) / rate) << std::endl;
       }
     }
     out.close();
@@ -209,8 +198,8 @@ int Run(int argc, char** argv) {
                             summary.dump(2) + "\n");
 
   std::cout << "wrote " << final_path.string() << ": " << episodes << " episodes in "
-            << FormatSeconds(elapsed) << " (" << std::lround(episodes / std::max(elapsed, 1e-9))
-            << " episodes/s)\n";
+            << sage::DurationText(elapsed) << " ("
+            << std::lround(episodes / std::max(elapsed, 1e-9)) << " episodes/s)\n";
   for (const auto& [layout, count] : per_layout) {
     const auto& r = roles_per_layout[layout];
     std::printf("  %-13s %6d episodes, %.1f entities each (PHA %ld, HNAA %ld, SSAA %ld)\n",

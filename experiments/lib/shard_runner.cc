@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/lib/duration_text.h"
 #include "mjcf/atomic_file.h"
 
 namespace sage {
@@ -36,18 +37,6 @@ void CheckKeys(const std::vector<TableCell>& cells) {
       throw std::invalid_argument("table cell key '" + cell.key + "' appears twice");
     }
   }
-}
-
-std::string FormatSeconds(double s) {
-  char buffer[32];
-  if (s >= 3600) {
-    std::snprintf(buffer, sizeof(buffer), "%.1f h", s / 3600);
-  } else if (s >= 60) {
-    std::snprintf(buffer, sizeof(buffer), "%.1f min", s / 60);
-  } else {
-    std::snprintf(buffer, sizeof(buffer), "%.0f s", s);
-  }
-  return buffer;
 }
 
 }  // namespace
@@ -104,9 +93,10 @@ ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& sh
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double rate = report.ran / std::max(elapsed, 1e-9);
       const double eta = (static_cast<double>(todo.size()) - report.ran) / rate;
-      std::fprintf(stderr, "[%s] shard %d/%d: %d/%zu cells (%d done before)  %.2f cells/min  ETA %s\n",
+      std::fprintf(stderr,
+                   "[%s] shard %d/%d: %d/%zu cells (%d done before)  %.2f cells/min  ETA %s\n",
                    options.label.c_str(), shard.index, shard.count, report.ran, todo.size(),
-                   report.skipped, rate * 60.0, FormatSeconds(eta).c_str());
+                   report.skipped, rate * 60.0, DurationText(eta).c_str());
     }
   }
   return report;

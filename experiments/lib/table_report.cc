@@ -261,15 +261,7 @@ std::vector<RowValues> AggregateRows(const TableSpec& spec, const std::vector<Ta
 
 std::map<std::string, std::map<std::string, double>> LoadPaperValues(const std::string& path,
                                                                      const std::string& table) {
-  std::ifstream in(path);
-  if (!in) throw TableError(path + ": cannot open the paper values");
-  json root;
-  try {
-    root = json::parse(in);
-  } catch (const json::exception& e) {
-    std::string message = e.what();
-    throw TableError(path + ": not valid JSON: " + message.substr(0, message.find('\n')));
-  }
+  const json root = ReadTableJson(path, "paper values");
   std::map<std::string, std::map<std::string, double>> out;
   if (!root.is_object()) throw TableError(path + ": must be an object of tables");
   if (!root.contains(table)) return out;

@@ -302,17 +302,19 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
   return spec;
 }
 
-TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides) {
+nlohmann::json ReadTableJson(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw TableError(path + ": cannot open the table definition");
-  json root;
+  if (!in) throw TableError(path + ": cannot open the " + what);
   try {
-    root = json::parse(in);
+    return json::parse(in);
   } catch (const json::exception& e) {
     std::string message = e.what();
     throw TableError(path + ": not valid JSON: " + message.substr(0, message.find('\n')));
   }
-  return ParseTableSpec(root, path, overrides);
+}
+
+TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides) {
+  return ParseTableSpec(ReadTableJson(path, "table definition"), path, overrides);
 }
 
 std::string CellKey(const json& cell_config) {

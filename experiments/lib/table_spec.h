@@ -60,6 +60,10 @@ struct TableOverrides {
   std::string every_checkpoint;                    // non-empty: this file for every key
 };
 
+// The JSON document of a table definition or the paper values; TableError "<file>: cannot open
+// the <what>" or "<file>: not valid JSON: <why>".
+nlohmann::json ReadTableJson(const std::string& path, const std::string& what);
+
 // Reads a table definition; TableError "<file>: <field>: <problem>" on any bad field, unknown
 // field, duplicate row id or a SAGE row without a checkpoint.
 TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides = {});
