@@ -29,6 +29,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Torch REQUIRED)
+# oneDNN, which LibTorch itself loads: its GEMM serves the denoiser's linear layers and batched
+# attention products on the CPU (sage_core/model/sgemm.h).
+# Debian's dnnl-config.cmake insists on OpenCL (its GPU runtime), hence the plain lookup.
+find_path(DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.h REQUIRED)
+find_library(DNNL_LIBRARY NAMES dnnl REQUIRED)
+add_library(DNNL::dnnl UNKNOWN IMPORTED)
+set_target_properties(DNNL::dnnl PROPERTIES IMPORTED_LOCATION ${DNNL_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${DNNL_INCLUDE_DIR})
 find_package(mujoco 2.2 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(PNG REQUIRED)

@@ -29,6 +29,7 @@ sage_core_component(metrics sage_core_guidance)
 # Baseline planners (Constant Velocity, Social Force); the SAGE planner lives with the model.
 sage_core_component(planners sage_core_sim)
 sage_core_component(model sage_core_data sage_core_guidance sage_core_metrics)
+target_link_libraries(sage_core_model PRIVATE DNNL::dnnl)
 
 add_library(sage_core INTERFACE)
 target_link_libraries(sage_core INTERFACE sage_core_base sage_core_data sage_core_sim

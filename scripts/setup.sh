@@ -8,7 +8,7 @@ build_dir="${1:-build}"
 packages=(
   build-essential cmake pkg-config git
   libmujoco-dev libmujoco-samples libqhull-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread libdnnl-dev
   libeigen3-dev libtinyxml2-dev nlohmann-json3-dev libcli11-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libpng-dev
   libssl-dev libgtest-dev libbenchmark-dev

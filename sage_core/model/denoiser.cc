@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "sage_core/model/attention.h"
+#include "sage_core/model/batched_matmul.h"
+#include "sage_core/model/fast_linear.h"
 #include "sage_core/observation.h"
 
 namespace sage {
@@ -24,10 +26,10 @@ DenoiserContext DenoiserContext::Repeat(int64_t times) const {
   DenoiserContext out;
   for (const auto& k : keys) out.keys.push_back(RepeatRows(k, times));
   for (const auto& v : values) out.values.push_back(RepeatRows(v, times));
-  out.context_bias = RepeatRows(context_bias, times);
+  if (context_bias.defined()) out.context_bias = RepeatRows(context_bias, times);
   out.own_tokens = RepeatRows(own_tokens, times);
   out.agent_role = RepeatRows(agent_role, times);
-  out.agent_bias = RepeatRows(agent_bias, times);
+  if (agent_bias.defined()) out.agent_bias = RepeatRows(agent_bias, times);
   return out;
 }
 
@@ -47,12 +49,14 @@ DenoiserLayerImpl::DenoiserLayerImpl(const DenoiserConfig& config, int64_t conte
   ffn_ = register_module(
       "ffn", torch::nn::Sequential(torch::nn::Linear(d_, config.ffn_mult * d_), torch::nn::GELU(),
                                    torch::nn::Linear(config.ffn_mult * d_, d_)));
+  ffn_in_ = torch::nn::Linear(ffn_->ptr<torch::nn::LinearImpl>(0));
+  ffn_out_ = torch::nn::Linear(ffn_->ptr<torch::nn::LinearImpl>(2));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DenoiserLayerImpl::ContextKeysValues(
     const torch::Tensor& tokens) {
   const int64_t N = tokens.size(0), M = tokens.size(1);
-  const torch::Tensor kv = kv_cross_->forward(tokens).view({N, M, 2, heads_, head_dim_});
+  const torch::Tensor kv = ApplyLinear(*kv_cross_, tokens).view({N, M, 2, heads_, head_dim_});
   return {kv.select(2, 0).permute({0, 2, 1, 3}).contiguous(),
           kv.select(2, 1).permute({0, 2, 1, 3}).contiguous()};
 }
@@ -66,34 +70,45 @@ torch::Tensor DenoiserLayerImpl::forward(const torch::Tensor& x_in,
   const double scale = 1.0 / std::sqrt(static_cast<double>(dh));
   torch::Tensor x = x_in;
 
+  // Every attention forms its logits with the keys as rows, [..., keys, queries], and takes the
+  // softmax over the keys (dim -2): LibTorch's CPU softmax over the last dimension of 9-20 keys
+  // ran 2-4x slower than over a leading dimension with the queries contiguous. The scale rides on
+  // the GEMM's alpha.
   {  // Temporal self-attention within each agent's sequence.
-    const torch::Tensor qkv = qkv_time_(norm_time_(x)).view({N, A, T, 3, H, dh});
-    const torch::Tensor q = qkv.select(3, 0).permute({0, 1, 3, 2, 4}) * scale;  // [N,A,H,T,dh]
-    const torch::Tensor k = qkv.select(3, 1).permute({0, 1, 3, 4, 2});          // [N,A,H,dh,T]
+    const torch::Tensor qkv = ApplyLinear(*qkv_time_, norm_time_(x)).view({N, A, T, 3, H, dh});
+    const torch::Tensor q = qkv.select(3, 0).permute({0, 1, 3, 4, 2});  // [N,A,H,dh,T]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 1, 3, 2, 4});  // [N,A,H,T,dh]
     const torch::Tensor v = qkv.select(3, 2).permute({0, 1, 3, 2, 4});
-    const torch::Tensor p = torch::softmax(torch::matmul(q, k), -1);
-    const torch::Tensor o = torch::matmul(p, v).permute({0, 1, 3, 2, 4}).reshape({N, A, T, d_});
-    x = x + out_time_(o);
+    const torch::Tensor p = torch::softmax(BatchedMatmul(k, q, scale), -2);  // [N,A,H,Tk,Tq]
+    const torch::Tensor o =
+        BatchedMatmul(p.transpose(-1, -2), v).permute({0, 1, 3, 2, 4}).reshape({N, A, T, d_});
+    x = x + ApplyLinear(*out_time_, o);
   }
   {  // Agent-wise attention across agents at the same step; padded agents are no keys.
-    const torch::Tensor qkv = qkv_agent_(norm_agent_(x)).view({N, A, T, 3, H, dh});
-    const torch::Tensor q = qkv.select(3, 0).permute({0, 2, 3, 1, 4}) * scale;  // [N,T,H,A,dh]
-    const torch::Tensor k = qkv.select(3, 1).permute({0, 2, 3, 4, 1});          // [N,T,H,dh,A]
+    const torch::Tensor qkv = ApplyLinear(*qkv_agent_, norm_agent_(x)).view({N, A, T, 3, H, dh});
+    const torch::Tensor q = qkv.select(3, 0).permute({0, 2, 3, 4, 1});  // [N,T,H,dh,A]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 2, 3, 1, 4});  // [N,T,H,A,dh]
     const torch::Tensor v = qkv.select(3, 2).permute({0, 2, 3, 1, 4});
-    const torch::Tensor p = torch::softmax(torch::matmul(q, k) + context.agent_bias, -1);
-    const torch::Tensor o = torch::matmul(p, v).permute({0, 3, 1, 2, 4}).reshape({N, A, T, d_});
-    x = x + out_agent_(o);
+    torch::Tensor logits = BatchedMatmul(k, q, scale);  // [N,T,H,Ak,Aq]
+    if (context.agent_bias.defined()) logits = logits + context.agent_bias;
+    const torch::Tensor p = torch::softmax(logits, -2);
+    const torch::Tensor o =
+        BatchedMatmul(p.transpose(-1, -2), v).permute({0, 3, 1, 2, 4}).reshape({N, A, T, d_});
+    x = x + ApplyLinear(*out_agent_, o);
   }
   {  // Cross-attention of every token to the context tokens C_ctx.
     const torch::Tensor q =
-        (q_cross_(norm_cross_(x)) * scale).view({N, A * T, H, dh}).permute({0, 2, 1, 3});
-    const torch::Tensor p =
-        torch::softmax(torch::matmul(q, context_keys.transpose(-1, -2)) + context.context_bias, -1);
-    const torch::Tensor o =
-        torch::matmul(p, context_values).permute({0, 2, 1, 3}).reshape({N, A, T, d_});
-    x = x + out_cross_(o);
+        ApplyLinear(*q_cross_, norm_cross_(x)).view({N, A * T, H, dh}).permute({0, 2, 3, 1});
+    torch::Tensor logits = BatchedMatmul(context_keys, q, scale);  // [N,H,M,A*T]
+    if (context.context_bias.defined()) logits = logits + context.context_bias;
+    const torch::Tensor p = torch::softmax(logits, -2);
+    const torch::Tensor o = BatchedMatmul(p.transpose(-1, -2), context_values)
+                                .permute({0, 2, 1, 3})
+                                .reshape({N, A, T, d_});
+    x = x + ApplyLinear(*out_cross_, o);
   }
-  return x + ffn_->forward(norm_ffn_(x));
+  const torch::Tensor hidden = torch::gelu(ApplyLinear(*ffn_in_, norm_ffn_(x)));
+  return x + ApplyLinear(*ffn_out_, hidden);
 }
 
 DenoiserImpl::DenoiserImpl(const DenoiserConfig& config, int64_t context_dim) : config_(config) {
@@ -122,10 +137,13 @@ DenoiserContext DenoiserImpl::Prepare(const EncodedScene& encoded, const torch::
     c.keys.push_back(k);
     c.values.push_back(v);
   }
-  c.context_bias = MaskBias(encoded.mask).view({N, 1, 1, M});
-  c.own_tokens = own_context_->forward(encoded.tokens.narrow(1, 0, A));
+  // Without padding (a single planning scene) the biases are all zero and are left out.
+  if (!encoded.mask.all().item<bool>()) {
+    c.context_bias = MaskBias(encoded.mask).view({N, 1, M, 1});
+  }
+  c.own_tokens = ApplyLinear(*own_context_, encoded.tokens.narrow(1, 0, A));
   c.agent_role = agent_role;
-  c.agent_bias = MaskBias(agent_mask).view({N, 1, 1, 1, A});
+  if (!agent_mask.all().item<bool>()) c.agent_bias = MaskBias(agent_mask).view({N, 1, 1, A, 1});
   return c;
 }
 
@@ -144,13 +162,13 @@ torch::Tensor DenoiserImpl::forward(const torch::Tensor& x, const torch::Tensor&
   const int64_t N = x.size(0), T = x.size(2), d = config_.d;
   const torch::Tensor steps =
       torch::arange(T, torch::TensorOptions().dtype(torch::kInt64).device(x.device()));
-  torch::Tensor h = input_(x) + step_embedding_(steps).view({1, 1, T, d}) +
+  torch::Tensor h = ApplyLinear(*input_, x) + step_embedding_(steps).view({1, 1, T, d}) +
                     (role_embedding_(context.agent_role) + context.own_tokens).unsqueeze(2) +
                     level_mlp_->forward(LevelFeatures(level)).view({N, 1, 1, d});
   for (size_t l = 0; l < layers_.size(); ++l) {
     h = layers_[l]->forward(h, context.keys[l], context.values[l], context);
   }
-  return output_(final_norm_(h));
+  return ApplyLinear(*output_, final_norm_(h));
 }
 
 }  // namespace sage

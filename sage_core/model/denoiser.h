@@ -15,13 +15,14 @@ namespace sage {
 
 // What the denoiser needs from the encoder, computed once per plan (or training batch) and
 // reused at every reverse step: cross-attention keys and values per layer, the key bias of the
-// context tokens, the agents' own context tokens projected, and the agent key bias.
+// context tokens, the agents' own context tokens projected, and the agent key bias. The biases
+// are undefined where nothing is padded.
 struct DenoiserContext {
   std::vector<torch::Tensor> keys, values;  // per layer [N, H, M, d_h]
-  torch::Tensor context_bias;               // [N, 1, 1, M]
+  torch::Tensor context_bias;               // [N, 1, M, 1] key-padding bias over C_ctx
   torch::Tensor own_tokens;                 // [N, A, d]
   torch::Tensor agent_role;                 // [N, A] int64
-  torch::Tensor agent_bias;                 // [N, 1, 1, 1, A] key-padding bias over agents
+  torch::Tensor agent_bias;                 // [N, 1, 1, A, 1] key-padding bias over agents
 
   int64_t rows() const { return own_tokens.size(0); }
   // Every row repeated `times` times, sample-major (row s * N + n).
@@ -44,6 +45,8 @@ class DenoiserLayerImpl : public torch::nn::Module {
   torch::nn::Linear qkv_time_{nullptr}, out_time_{nullptr}, qkv_agent_{nullptr},
       out_agent_{nullptr}, q_cross_{nullptr}, kv_cross_{nullptr}, out_cross_{nullptr};
   torch::nn::Sequential ffn_{nullptr};
+  // ffn_'s two linear layers (registered through ffn_ only), evaluated one by one.
+  torch::nn::Linear ffn_in_{nullptr}, ffn_out_{nullptr};
 };
 TORCH_MODULE(DenoiserLayer);
 
