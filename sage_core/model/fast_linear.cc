@@ -13,13 +13,14 @@ torch::Tensor GemmLinear(const torch::Tensor& x, const torch::Tensor& weight,
                          const torch::Tensor& bias) {
   const int64_t rows = x.size(0), in = x.size(1), out = weight.size(0);
   torch::Tensor y = torch::empty({rows, out}, x.options());
-  // Not expand().contiguous(): that took 20x longer than this copy at 4560 x 256 here.
-  if (bias.defined()) y.copy_(bias.expand({rows, out}));
   if (rows == 0 || out == 0) return y;
-  if (in == 0) return bias.defined() ? y : y.zero_();
+  if (in == 0) return bias.defined() ? y.copy_(bias.expand({rows, out})) : y.zero_();
   const torch::Tensor w = weight.contiguous();
   Sgemm(rows, out, in, 1.0f, {x.data_ptr<float>(), false, in}, {w.data_ptr<float>(), true, in},
-        bias.defined() ? 1.0f : 0.0f, y.data_ptr<float>(), out);
+        0.0f, y.data_ptr<float>(), out);
+  // The bias afterwards rather than as C with beta = 1: copying the expanded bias into a fresh
+  // [2160, 256] buffer took up to 5 ms here (TensorIterator), the in-place add 0.1 ms.
+  if (bias.defined()) y.add_(bias);
   return y;
 }
 
