@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "mjcf/atomic_file.h"
 #include "sage_core/model/json_fields.h"
 #include "sage_core/model/plan_io.h"
 #include "sage_core/model/sage_planner.h"

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "mjcf/atomic_file.h"
 #include "sage_core/runtime.h"
 
 namespace sage {
@@ -308,7 +309,7 @@ void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& con
     }
     summary["plan_check"] = checks;
   }
-  WriteFileAtomic(PathIn(out_dir_, "summary.json"), summary.dump(2) + "\n");
+  WriteFileAtomically(PathIn(out_dir_, "summary.json"), summary.dump(2) + "\n");
 }
 
 }  // namespace sage

@@ -21,17 +21,4 @@ void JsonlWriter::Write(const std::string& line) {
   }
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) throw HarnessError(tmp + ": cannot open for writing: " + std::strerror(errno));
-  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw HarnessError(path + ": cannot write atomically: " + std::strerror(errno));
-  }
-}
-
 }  // namespace sage

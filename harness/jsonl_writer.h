@@ -24,7 +24,4 @@ class JsonlWriter {
   std::unique_ptr<std::FILE, FileCloser> file_;
 };
 
-// Writes `content` to `path` through a temporary file in the same folder and a rename.
-void WriteFileAtomic(const std::string& path, const std::string& content);
-
 }  // namespace sage

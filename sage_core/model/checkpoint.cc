@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mjcf/atomic_file.h"
 #include "sage_core/hash.h"
 #include "sage_core/model/json_fields.h"
 #include "sage_core/model/model_error.h"

@@ -133,18 +133,4 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   }
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw ModelError(path + ": cannot write (temporary file " + temp + ")");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw ModelError(path + ": write failed");
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, path, error);
-  if (error) throw ModelError(path + ": cannot rename " + temp + ": " + error.message());
-}
-
 }  // namespace sage

@@ -46,7 +46,4 @@ class JsonFields {
 // Reads a whole JSON file; ModelError "<file>: ..." when missing or not valid JSON.
 nlohmann::json ReadJsonFile(const std::string& path);
 
-// Writes `text` to `path` atomically (temporary file beside it, then rename).
-void WriteFileAtomically(const std::string& path, const std::string& text);
-
 }  // namespace sage

@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "mjcf/atomic_file.h"
 #include "sage_core/model/checkpoint.h"
 #include "sage_core/model/json_fields.h"
 #include "sage_core/model/model_error.h"
