@@ -23,8 +23,8 @@ std::string Read(const fs::path& path) {
 }
 
 fs::path ScratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("sage_atomic_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("sage_atomic_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
