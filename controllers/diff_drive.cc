@@ -10,8 +10,7 @@ namespace {
 void RequirePositive(double value, const char* field) {
   if (std::isfinite(value) && value > 0.0) return;
   std::ostringstream what;
-  what << "DiffDriveParams." << field << ": must be positive and finite (got "
-       << value << ")";
+  what << "DiffDriveParams." << field << ": must be positive and finite (got " << value << ")";
   throw std::invalid_argument(what.str());
 }
 
@@ -23,18 +22,14 @@ void ValidateDiffDriveParams(const DiffDriveParams& params) {
   RequirePositive(params.wheel_max_speed, "wheel_max_speed");
 }
 
-WheelSpeeds WheelSpeedsFromBody(double v, double omega,
-                                const DiffDriveParams& params) {
+WheelSpeeds WheelSpeedsFromBody(double v, double omega, const DiffDriveParams& params) {
   const double half_track_rate = 0.5 * omega * params.track_width;
-  return {(v - half_track_rate) / params.wheel_radius,
-          (v + half_track_rate) / params.wheel_radius};
+  return {(v - half_track_rate) / params.wheel_radius, (v + half_track_rate) / params.wheel_radius};
 }
 
-BodyVelocity BodyFromWheelSpeeds(const WheelSpeeds& wheels,
-                                 const DiffDriveParams& params) {
-  return {
-      0.5 * params.wheel_radius * (wheels.right + wheels.left),
-      params.wheel_radius * (wheels.right - wheels.left) / params.track_width};
+BodyVelocity BodyFromWheelSpeeds(const WheelSpeeds& wheels, const DiffDriveParams& params) {
+  return {0.5 * params.wheel_radius * (wheels.right + wheels.left),
+          params.wheel_radius * (wheels.right - wheels.left) / params.track_width};
 }
 
 }  // namespace sage

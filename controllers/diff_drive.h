@@ -26,8 +26,7 @@ struct WheelSpeeds {
 };
 
 // left = (v - omega b / 2) / r, right = (v + omega b / 2) / r.
-WheelSpeeds WheelSpeedsFromBody(double v, double omega,
-                                const DiffDriveParams& params);
+WheelSpeeds WheelSpeedsFromBody(double v, double omega, const DiffDriveParams& params);
 
 struct BodyVelocity {
   double v = 0.0;      // forward speed (m/s)
@@ -35,7 +34,6 @@ struct BodyVelocity {
 };
 
 // The inverse: v = r (right + left) / 2, omega = r (right - left) / b.
-BodyVelocity BodyFromWheelSpeeds(const WheelSpeeds& wheels,
-                                 const DiffDriveParams& params);
+BodyVelocity BodyFromWheelSpeeds(const WheelSpeeds& wheels, const DiffDriveParams& params);
 
 }  // namespace sage

@@ -14,15 +14,13 @@ namespace {
 void RequirePositive(double value, const std::string& field) {
   if (std::isfinite(value) && value > 0.0) return;
   std::ostringstream what;
-  what << "DiffDriveTracker: " << field << ": must be positive and finite (got "
-       << value << ")";
+  what << "DiffDriveTracker: " << field << ": must be positive and finite (got " << value << ")";
   throw std::invalid_argument(what.str());
 }
 
 }  // namespace
 
-DiffDriveTracker::DiffDriveTracker(const DiffDriveParams& params,
-                                   const TrackerGains& gains,
+DiffDriveTracker::DiffDriveTracker(const DiffDriveParams& params, const TrackerGains& gains,
                                    const TrackerLimits& limits)
     : params_(params), gains_(gains), limits_(limits) {
   ValidateDiffDriveParams(params);
@@ -32,18 +30,15 @@ DiffDriveTracker::DiffDriveTracker(const DiffDriveParams& params,
   RequirePositive(limits.v_max, "TrackerLimits.v_max");
   RequirePositive(limits.omega_max, "TrackerLimits.omega_max");
   if (limits.linear_acceleration_max) {
-    RequirePositive(*limits.linear_acceleration_max,
-                    "TrackerLimits.linear_acceleration_max");
+    RequirePositive(*limits.linear_acceleration_max, "TrackerLimits.linear_acceleration_max");
   }
   if (limits.angular_acceleration_max) {
-    RequirePositive(*limits.angular_acceleration_max,
-                    "TrackerLimits.angular_acceleration_max");
+    RequirePositive(*limits.angular_acceleration_max, "TrackerLimits.angular_acceleration_max");
   }
 }
 
 void DiffDriveTracker::SetPlan(const Eigen::Vector2d& p0, double theta0,
-                               std::vector<Eigen::Vector2d> velocities,
-                               double dt, double t_start,
+                               std::vector<Eigen::Vector2d> velocities, double dt, double t_start,
                                const ReferenceOptions& options) {
   plan_.emplace(p0, theta0, std::move(velocities), dt, t_start, options);
 }
@@ -55,19 +50,15 @@ const ReferenceTrajectory& DiffDriveTracker::plan() const {
 
 void DiffDriveTracker::SetCurrentVelocity(double t, double v, double omega) {
   if (!std::isfinite(t) || !std::isfinite(v) || !std::isfinite(omega)) {
-    throw std::invalid_argument(
-        "DiffDriveTracker: SetCurrentVelocity: an argument is not finite");
+    throw std::invalid_argument("DiffDriveTracker: SetCurrentVelocity: an argument is not finite");
   }
   previous_ = PreviousCommand{t, v, omega};
 }
 
 TrackerCommand DiffDriveTracker::Compute(const Pose2& measured, double t) {
-  if (!plan_)
-    throw std::logic_error("DiffDriveTracker: Compute without a plan");
-  if (!measured.position.allFinite() || !std::isfinite(measured.yaw) ||
-      !std::isfinite(t)) {
-    throw std::invalid_argument(
-        "DiffDriveTracker: measured pose or time is not finite");
+  if (!plan_) throw std::logic_error("DiffDriveTracker: Compute without a plan");
+  if (!measured.position.allFinite() || !std::isfinite(measured.yaw) || !std::isfinite(t)) {
+    throw std::invalid_argument("DiffDriveTracker: measured pose or time is not finite");
   }
   TrackerCommand c;
   c.reference = plan_->Sample(t);
@@ -111,29 +102,24 @@ bool DiffDriveTracker::Saturate(double& v, double& omega) const {
   };
   shrink(std::abs(v), limits_.v_max);
   shrink(std::abs(omega), limits_.omega_max);
-  shrink(std::max(std::abs(w.left), std::abs(w.right)),
-         params_.wheel_max_speed);
+  shrink(std::max(std::abs(w.left), std::abs(w.right)), params_.wheel_max_speed);
   if (scale == 1.0) return false;
   v *= scale;
   omega *= scale;
   return true;
 }
 
-bool DiffDriveTracker::LimitAcceleration(double t, double& v,
-                                         double& omega) const {
-  if (!previous_ || t < previous_->t)
-    return false;  // first command, or a new run
+bool DiffDriveTracker::LimitAcceleration(double t, double& v, double& omega) const {
+  if (!previous_ || t < previous_->t) return false;  // first command, or a new run
   const double elapsed = t - previous_->t;
   const double dv = v - previous_->v;
   const double domega = omega - previous_->omega;
   double fraction = 1.0;
   if (limits_.linear_acceleration_max && std::abs(dv) > 0.0) {
-    fraction = std::min(
-        fraction, *limits_.linear_acceleration_max * elapsed / std::abs(dv));
+    fraction = std::min(fraction, *limits_.linear_acceleration_max * elapsed / std::abs(dv));
   }
   if (limits_.angular_acceleration_max && std::abs(domega) > 0.0) {
-    fraction = std::min(fraction, *limits_.angular_acceleration_max * elapsed /
-                                      std::abs(domega));
+    fraction = std::min(fraction, *limits_.angular_acceleration_max * elapsed / std::abs(domega));
   }
   if (fraction >= 1.0) return false;
   // The previous and the new command both satisfy the (convex) velocity and

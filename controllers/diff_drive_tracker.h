@@ -58,8 +58,7 @@ struct TrackerCommand {
   WheelSpeeds wheels;  // rad/s, from (v, omega)
   ReferenceSample reference;
   TrackingError error;
-  bool saturated =
-      false;  // (v, omega) scaled down for v_max, omega_max or a wheel limit
+  bool saturated = false;  // (v, omega) scaled down for v_max, omega_max or a wheel limit
   bool acceleration_limited = false;
 };
 
@@ -71,17 +70,14 @@ class DiffDriveTracker {
  public:
   // Throws std::invalid_argument naming the field unless every parameter, gain
   // and limit is positive and finite.
-  explicit DiffDriveTracker(const DiffDriveParams& params,
-                            const TrackerGains& gains = {},
+  explicit DiffDriveTracker(const DiffDriveParams& params, const TrackerGains& gains = {},
                             const TrackerLimits& limits = {});
 
   void SetPlan(ReferenceTrajectory plan) { plan_ = std::move(plan); }
-  void SetPlan(const Eigen::Vector2d& p0, double theta0,
-               std::vector<Eigen::Vector2d> velocities, double dt,
-               double t_start, const ReferenceOptions& options = {});
+  void SetPlan(const Eigen::Vector2d& p0, double theta0, std::vector<Eigen::Vector2d> velocities,
+               double dt, double t_start, const ReferenceOptions& options = {});
   bool has_plan() const { return plan_.has_value(); }
-  const ReferenceTrajectory& plan()
-      const;  // throws std::logic_error without one
+  const ReferenceTrajectory& plan() const;  // throws std::logic_error without one
 
   // The command at time t for the measured pose. Throws std::logic_error
   // without a plan and std::invalid_argument if the pose or t is not finite.

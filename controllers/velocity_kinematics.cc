@@ -23,8 +23,8 @@ double WrapAngle(double angle) {
   return wrapped <= -kPi ? wrapped + 2.0 * kPi : wrapped;
 }
 
-VelocityKinematics ComputeVelocityKinematics(
-    const std::vector<Eigen::Vector2d>& velocities, double theta0, double dt) {
+VelocityKinematics ComputeVelocityKinematics(const std::vector<Eigen::Vector2d>& velocities,
+                                             double theta0, double dt) {
   Require(std::isfinite(dt) && dt > 0.0, "dt must be positive and finite");
   Require(std::isfinite(theta0), "theta0 is not finite");
   VelocityKinematics k;
@@ -53,8 +53,8 @@ VelocityKinematics ComputeVelocityKinematics(
   return k;
 }
 
-KinematicViolationCounts CountKinematicViolations(
-    const VelocityKinematics& k, const KinematicLimits& limits) {
+KinematicViolationCounts CountKinematicViolations(const VelocityKinematics& k,
+                                                  const KinematicLimits& limits) {
   KinematicViolationCounts c;
   c.steps = static_cast<int>(k.speed.size());
   for (size_t t = 0; t < k.speed.size(); ++t) {

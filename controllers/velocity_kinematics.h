@@ -15,20 +15,18 @@ struct KinematicLimits {
 };
 
 struct VelocityKinematics {
-  std::vector<double> heading;  // theta^t = atan2(v_y, v_x + eps), t = 1..T
-  std::vector<double> speed;    // |v^t|
-  std::vector<double>
-      lateral;  // v_lat^t = -v_x sin(theta^{t-1}) + v_y cos(theta^{t-1})
-  std::vector<double>
-      yaw_rate;  // omega^1 = 0, omega^t = wrap(theta^t - theta^{t-1}) / dt
+  std::vector<double> heading;   // theta^t = atan2(v_y, v_x + eps), t = 1..T
+  std::vector<double> speed;     // |v^t|
+  std::vector<double> lateral;   // v_lat^t = -v_x sin(theta^{t-1}) + v_y cos(theta^{t-1})
+  std::vector<double> yaw_rate;  // omega^1 = 0, omega^t = wrap(theta^t - theta^{t-1}) / dt
 };
 
 inline constexpr double kHeadingEpsilon = 1e-6;
 
 // Throws std::invalid_argument (one line naming the argument) if dt <= 0 or an
 // input is not finite. T = velocities.size() may be any length, including zero.
-VelocityKinematics ComputeVelocityKinematics(
-    const std::vector<Eigen::Vector2d>& velocities, double theta0, double dt);
+VelocityKinematics ComputeVelocityKinematics(const std::vector<Eigen::Vector2d>& velocities,
+                                             double theta0, double dt);
 
 struct KinematicViolationCounts {
   int steps = 0;
@@ -41,8 +39,8 @@ struct KinematicViolationCounts {
   bool feasible() const { return speed == 0 && lateral == 0 && yaw_rate == 0; }
 };
 
-KinematicViolationCounts CountKinematicViolations(
-    const VelocityKinematics& kinematics, const KinematicLimits& limits);
+KinematicViolationCounts CountKinematicViolations(const VelocityKinematics& kinematics,
+                                                  const KinematicLimits& limits);
 
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double angle);

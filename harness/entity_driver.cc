@@ -46,8 +46,8 @@ std::string_view EntityMotionModeName(EntityMotionMode mode) {
   return "?";
 }
 
-EntityDriver::EntityDriver(const Scenario& scenario, const Layout& layout,
-                           EntityMotionMode mode, const SocialForceParams& params)
+EntityDriver::EntityDriver(const Scenario& scenario, const Layout& layout, EntityMotionMode mode,
+                           const SocialForceParams& params)
     : specs_(scenario.entities), obstacles_(layout.obstacles), model_(params) {
   states_.resize(specs_.size());
   simulated_flag_.assign(specs_.size(), false);
@@ -140,8 +140,8 @@ void EntityDriver::Update(double t, const std::vector<Eigen::Vector2d>& robot_po
       while (sim.next_waypoint < sim.waypoints.size() &&
              (sim.waypoints[sim.next_waypoint] - s.position).norm() < kWaypointReach &&
              (sim.loop || sim.next_waypoint + 1 < sim.waypoints.size())) {
-        sim.next_waypoint = sim.loop ? (sim.next_waypoint + 1) % sim.waypoints.size()
-                                     : sim.next_waypoint + 1;
+        sim.next_waypoint =
+            sim.loop ? (sim.next_waypoint + 1) % sim.waypoints.size() : sim.next_waypoint + 1;
         if (sim.loop && sim.waypoints.size() == 1) break;
       }
       a.goal = sim.waypoints.empty() ? s.position : sim.waypoints[sim.next_waypoint];

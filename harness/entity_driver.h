@@ -45,7 +45,7 @@ class EntityDriver {
 
  private:
   struct Simulated {
-    int entity;                     // index into the scenario's entities
+    int entity;  // index into the scenario's entities
     std::vector<Eigen::Vector2d> waypoints;
     size_t next_waypoint = 0;
     double start_time = 0.0;

@@ -147,8 +147,7 @@ void EpisodeRunner::Setup() {
     q[6] = std::sin(0.5 * r.yaw);
     trackers_.emplace_back(index_.robots[j].drive, config_.gains, config_.limits);
   }
-  robot_radius_ =
-      CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
+  robot_radius_ = CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
   entities_ = std::make_unique<EntityDriver>(scenario_, layout_, config_.entity_mode);
   for (int k = 0; k < num_entities; ++k) {
     const int body = mj_name2id(model_.get(), mjOBJ_BODY, ("entity" + std::to_string(k)).c_str());
@@ -164,13 +163,13 @@ void EpisodeRunner::Setup() {
     goals.push_back(r.goal);
   }
   const double control_dt = config_.physics_dt * config_.control_decimation;
-  metrics_ = std::make_unique<EpisodeMetrics>(scenario_.profile, layout_, robot_radius_,
-                                              control_dt, starts, goals);
-  monitor_ = std::make_unique<ViolationMonitor>(
-      scenario_.profile, robot_radius_, control_dt, [this](const ViolationEvent& e) {
-        log_->WriteEvent(e);
-        metrics_->Event(e);
-      });
+  metrics_ = std::make_unique<EpisodeMetrics>(scenario_.profile, layout_, robot_radius_, control_dt,
+                                              starts, goals);
+  monitor_ = std::make_unique<ViolationMonitor>(scenario_.profile, robot_radius_, control_dt,
+                                                [this](const ViolationEvent& e) {
+                                                  log_->WriteEvent(e);
+                                                  metrics_->Event(e);
+                                                });
   tick_.robots.resize(num_robots);
   poses_.resize(num_robots);
   plan_check_.resize(num_robots);
@@ -295,7 +294,8 @@ void EpisodeRunner::ControlTick(double t) {
         // A tick belongs to the step whose interval (time - dt, time] contains it.
         if (t > step.time - kStepDt + eps && t <= step.time + eps) {
           step.executed_speed = std::max(step.executed_speed, r.velocity.norm());
-          if (std::abs(r.lateral) > std::abs(step.executed_lateral)) step.executed_lateral = r.lateral;
+          if (std::abs(r.lateral) > std::abs(step.executed_lateral))
+            step.executed_lateral = r.lateral;
           if (std::abs(r.yaw_rate) > std::abs(step.executed_yaw_rate)) {
             step.executed_yaw_rate = r.yaw_rate;
           }
@@ -311,8 +311,8 @@ void EpisodeRunner::ControlTick(double t) {
   tick_.entities = &entities_->states();
   tick_.contacts.clear();
   for (const auto& [key, depth] : contacts_) {
-    tick_.contacts.push_back({std::get<0>(key), static_cast<GeomOwner>(std::get<1>(key)),
-                              std::get<2>(key), depth});
+    tick_.contacts.push_back(
+        {std::get<0>(key), static_cast<GeomOwner>(std::get<1>(key)), std::get<2>(key), depth});
   }
   contacts_.clear();
   monitor_->Tick(tick_);

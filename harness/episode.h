@@ -23,22 +23,22 @@
 namespace sage {
 
 struct EpisodeConfig {
-  double physics_dt = 0.002;      // 500 Hz
-  int control_decimation = 10;    // control every 10 physics steps: 50 Hz
-  double replan_period = kStepDt; // s of simulated time between plans
-  double duration = 0.0;          // s; 0 takes the scenario's
-  std::optional<uint64_t> seed;   // default: the scenario's seed
+  double physics_dt = 0.002;       // 500 Hz
+  int control_decimation = 10;     // control every 10 physics steps: 50 Hz
+  double replan_period = kStepDt;  // s of simulated time between plans
+  double duration = 0.0;           // s; 0 takes the scenario's
+  std::optional<uint64_t> seed;    // default: the scenario's seed
   EntityMotionMode entity_mode = EntityMotionMode::kScenario;
   TrackerGains gains;
   TrackerLimits limits;
-  bool open_loop = false;         // plan once at t = 0 and execute it without replanning
-  bool stop_when_done = true;     // end once every robot has reached its goal (plus a settle)
-  double settle_time = 0.5;       // s simulated after the last robot reached its goal
-  double deadline = kStepDt;      // wall seconds a plan may take before it counts as a miss
-  bool log_entities = true;       // entity states in every log.jsonl record
-  int offscreen_width = 1280;     // offscreen buffer written into the MJCF (for recording)
+  bool open_loop = false;      // plan once at t = 0 and execute it without replanning
+  bool stop_when_done = true;  // end once every robot has reached its goal (plus a settle)
+  double settle_time = 0.5;    // s simulated after the last robot reached its goal
+  double deadline = kStepDt;   // wall seconds a plan may take before it counts as a miss
+  bool log_entities = true;    // entity states in every log.jsonl record
+  int offscreen_width = 1280;  // offscreen buffer written into the MJCF (for recording)
   int offscreen_height = 720;
-  bool progress = false;          // a progress line on stderr
+  bool progress = false;                          // a progress line on stderr
   std::map<std::string, std::string> provenance;  // e.g. checkpoint path and hash, command line
 };
 
@@ -81,8 +81,8 @@ struct EpisodeResult {
 // What an episode hook sees at each control tick (the recorder draws it).
 struct EpisodeFrame {
   const TickSnapshot* tick = nullptr;
-  const PlanSet* plan = nullptr;  // the latest plan, or null before the first
-  double plan_time = 0.0;         // when it was made
+  const PlanSet* plan = nullptr;              // the latest plan, or null before the first
+  double plan_time = 0.0;                     // when it was made
   std::vector<Eigen::Vector2d> plan_origins;  // robot positions the plan starts from
   const ViolationMonitor* monitor = nullptr;
   std::string planner;

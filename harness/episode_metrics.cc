@@ -131,9 +131,9 @@ void EpisodeMetrics::PlanIssued(int robot, double t, const Eigen::Vector2d& p0, 
   a.plan_positions = IntegratePositions(p0, velocities);
   a.next_step = 0;
   const std::vector<Eigen::Vector2d> v(velocities.begin(), velocities.end());
-  const KinematicViolationCounts counts = CountKinematicViolations(
-      ComputeVelocityKinematics(v, theta0, kStepDt),
-      {profile_.v_max, profile_.v_lat_max, profile_.omega_max});
+  const KinematicViolationCounts counts =
+      CountKinematicViolations(ComputeVelocityKinematics(v, theta0, kStepDt),
+                               {profile_.v_max, profile_.v_lat_max, profile_.omega_max});
   a.m.planned_steps += counts.steps;
   a.plan_speed += counts.speed;
   a.plan_lateral += counts.lateral;

@@ -28,18 +28,18 @@ double InteractionRadius(Role role, double entity_radius, double entity_speed);
 struct RobotMetrics {
   // Progress.
   bool reached = false;
-  double time_to_goal = -1.0;    // s; -1 when not reached
+  double time_to_goal = -1.0;  // s; -1 when not reached
   double final_goal_distance = 0.0;
-  double path_length = 0.0;      // m
-  double shortest_path = 0.0;    // straight-line start-goal distance (m); walls ignored
-  double spl = 0.0;              // success weighted by path length
+  double path_length = 0.0;    // m
+  double shortest_path = 0.0;  // straight-line start-goal distance (m); walls ignored
+  double spl = 0.0;            // success weighted by path length
   // Motion.
   double mean_speed = 0.0;
   double max_speed = 0.0;
   double mean_acceleration = 0.0;  // |dv/dt| of the world velocity
   double max_acceleration = 0.0;
   double rms_jerk = 0.0;
-  double stalled_time = 0.0;       // s below kStallSpeed before reaching the goal
+  double stalled_time = 0.0;  // s below kStallSpeed before reaching the goal
   // Executed kinematic violation rates (fraction of control ticks), SPEC section 3 limits.
   double speed_violation_rate = 0.0;
   double lateral_violation_rate = 0.0;
@@ -48,14 +48,14 @@ struct RobotMetrics {
   double max_yaw_rate = 0.0;
   // Social and safety, measured on executed motion.
   double margin_breach_rate = 0.0;  // fraction of ticks with any margin breach
-  double svr = 0.0;   // fraction of interaction pair-ticks inside the forward role ellipse
-  double pir = 0.0;   // fraction of interaction pair-ticks within the personal radius
+  double svr = 0.0;  // fraction of interaction pair-ticks inside the forward role ellipse
+  double pir = 0.0;  // fraction of interaction pair-ticks within the personal radius
   long interaction_pair_ticks = 0;
   std::array<double, 3> zone_share{};  // time shares: intimate, personal, social band
   double min_entity_distance = 1e9;    // centre distance (m)
   double min_entity_clearance = 1e9;   // centre distance minus both circumscribed radii
   double min_robot_distance = 1e9;
-  double min_wall_clearance = 1e9;     // to the robot's circumscribed circle
+  double min_wall_clearance = 1e9;  // to the robot's circumscribed circle
   // Contacts (violation intervals) by kind; robot-entity split by the entity's role.
   int contacts_entity = 0;
   std::array<int, 3> contacts_entity_by_role{};

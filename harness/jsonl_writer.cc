@@ -9,7 +9,8 @@
 
 namespace sage {
 
-JsonlWriter::JsonlWriter(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
+JsonlWriter::JsonlWriter(const std::string& path)
+    : path_(path), file_(std::fopen(path.c_str(), "w")) {
   if (!file_) throw HarnessError(path + ": cannot open for writing: " + std::strerror(errno));
 }
 

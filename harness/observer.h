@@ -32,8 +32,8 @@ class Observer {
   std::vector<Obstacle> obstacles_;
   std::vector<Eigen::Vector2d> goals_;
   std::vector<Eigen::Vector2d> robot_geometry_;
-  std::vector<EntityState> entity_info_;  // role and geometry
-  std::deque<std::vector<Eigen::Vector2d>> robot_samples_;   // newest last, at most kObsSteps
+  std::vector<EntityState> entity_info_;                    // role and geometry
+  std::deque<std::vector<Eigen::Vector2d>> robot_samples_;  // newest last, at most kObsSteps
   std::deque<std::vector<Eigen::Vector2d>> entity_samples_;
 };
 

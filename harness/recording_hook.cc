@@ -6,9 +6,9 @@
 namespace sage {
 namespace {
 
-constexpr double kTrailPeriod = 0.2;    // s between trail points
-constexpr size_t kTrailPoints = 150;    // 30 s of trail
-constexpr size_t kMaxSampledPlans = 20; // per robot
+constexpr double kTrailPeriod = 0.2;     // s between trail points
+constexpr size_t kTrailPoints = 150;     // 30 s of trail
+constexpr size_t kMaxSampledPlans = 20;  // per robot
 
 Polyline PlanPolyline(const Eigen::Vector2d& origin, const VelocitySequence& v) {
   Polyline line;
@@ -56,7 +56,8 @@ OverlayFrame RecordingHook::BuildOverlay(const EpisodeFrame& frame) {
       Polyline chosen = PlanPolyline(frame.plan_origins[j], plan.chosen[j]);
       if (compared) {
         o.guided_plans.push_back(chosen);
-        const size_t s = std::min<size_t>(plan.chosen_sample, plan.unguided_robot_samples.size() - 1);
+        const size_t s =
+            std::min<size_t>(plan.chosen_sample, plan.unguided_robot_samples.size() - 1);
         o.unguided_plans.push_back(
             PlanPolyline(frame.plan_origins[j], plan.unguided_robot_samples[s][j]));
       } else {
@@ -107,7 +108,8 @@ OverlayFrame RecordingHook::BuildOverlay(const EpisodeFrame& frame) {
             {"personal space", count(ViolationKind::kPersonalSpace)},
             {"kinematic", std::to_string(kinematic)},
             {"at goal", std::to_string(reached) + "/" + std::to_string(tick.robots.size())}};
-  if (frame.plan != nullptr && !frame.plan->choice.empty()) o.text.push_back({"plan", frame.plan->choice});
+  if (frame.plan != nullptr && !frame.plan->choice.empty())
+    o.text.push_back({"plan", frame.plan->choice});
   return o;
 }
 

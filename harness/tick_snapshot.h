@@ -15,10 +15,10 @@ namespace sage {
 struct RobotTickState {
   Pose2 pose;
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // world frame (m/s)
-  double forward = 0.0;    // body-frame forward speed (m/s)
-  double lateral = 0.0;    // body-frame lateral (slip) speed (m/s)
-  double yaw_rate = 0.0;   // rad/s
-  double left_wheel = 0.0;   // measured wheel speeds (rad/s)
+  double forward = 0.0;                                // body-frame forward speed (m/s)
+  double lateral = 0.0;                                // body-frame lateral (slip) speed (m/s)
+  double yaw_rate = 0.0;                               // rad/s
+  double left_wheel = 0.0;                             // measured wheel speeds (rad/s)
   double right_wheel = 0.0;
   double goal_distance = 0.0;
   bool reached = false;    // within d_goal of the goal at some tick so far

@@ -17,8 +17,8 @@ uint64_t Key(ViolationKind kind, int robot, GeomOwner other, int other_index) {
 
 std::string_view ViolationKindName(ViolationKind kind) {
   static constexpr std::array<std::string_view, kNumViolationKinds> kNames = {
-      "speed",         "lateral_slip",  "yaw_rate",         "contact_entity", "contact_robot",
-      "contact_wall",  "margin_breach", "social_intrusion", "personal_space"};
+      "speed",        "lateral_slip",  "yaw_rate",         "contact_entity", "contact_robot",
+      "contact_wall", "margin_breach", "social_intrusion", "personal_space"};
   return kNames[static_cast<int>(kind)];
 }
 
@@ -59,8 +59,8 @@ void ViolationMonitor::Tick(const TickSnapshot& tick) {
     const Eigen::Vector2d& p = r.pose.position;
     const double speed = r.velocity.norm();
     if (speed > profile_.v_max) {
-      Report(ViolationKind::kSpeed, j, GeomOwner::kOther, -1, Role::kRobot,
-             speed - profile_.v_max, p);
+      Report(ViolationKind::kSpeed, j, GeomOwner::kOther, -1, Role::kRobot, speed - profile_.v_max,
+             p);
     }
     if (std::abs(r.lateral) > profile_.v_lat_max) {
       Report(ViolationKind::kLateralSlip, j, GeomOwner::kOther, -1, Role::kRobot,
@@ -101,8 +101,8 @@ void ViolationMonitor::Tick(const TickSnapshot& tick) {
       const double dist = (q - p).norm();
       const double margin = SafetyMargin(profile_, robot_radius_, robot_radius_);
       if (dist < margin) {
-        Report(ViolationKind::kMarginBreach, j, GeomOwner::kRobot, i, Role::kRobot,
-               margin - dist, 0.5 * (p + q));
+        Report(ViolationKind::kMarginBreach, j, GeomOwner::kRobot, i, Role::kRobot, margin - dist,
+               0.5 * (p + q));
       }
     }
   }

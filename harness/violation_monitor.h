@@ -33,7 +33,7 @@ struct ViolationEvent {
   int robot = -1;
   GeomOwner other = GeomOwner::kOther;  // kOther for the robot's own kinematic violations
   int other_index = -1;
-  Role other_role = Role::kRobot;       // role of the entity involved, when there is one
+  Role other_role = Role::kRobot;  // role of the entity involved, when there is one
   double start = 0.0;
   double end = 0.0;
   double peak = 0.0;  // largest excess over the limit (m/s, rad/s, m) or penetration (m)

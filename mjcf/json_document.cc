@@ -86,7 +86,8 @@ class PathTrackingSax {
   std::string Path() const {
     std::string path;
     for (const Frame& f : frames_) {
-      path = f.object ? (f.key.empty() ? path : JsonChild(path, f.key)) : JsonElement(path, f.index);
+      path =
+          f.object ? (f.key.empty() ? path : JsonChild(path, f.key)) : JsonElement(path, f.index);
     }
     return path.empty() ? "(top level)" : path;
   }

@@ -22,7 +22,7 @@ enum class LayoutType {
   kOpenCrowd,
 };
 
-std::string_view LayoutName(LayoutType type);          // "open", ..., "open-crowd"
+std::string_view LayoutName(LayoutType type);  // "open", ..., "open-crowd"
 std::optional<LayoutType> ParseLayout(std::string_view name);
 const std::vector<LayoutType>& AllLayouts();
 
@@ -32,9 +32,9 @@ struct Obstacle {
   Shape shape = Shape::kBox;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
   Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();  // box only
-  double yaw = 0.0;                                          // box only
-  double radius = 0.0;                                       // cylinder only
-  double height = 1.0;                                       // for rendering and contacts
+  double yaw = 0.0;                                        // box only
+  double radius = 0.0;                                     // cylinder only
+  double height = 1.0;                                     // for rendering and contacts
 };
 
 // Signed distance from p to the obstacle boundary (negative inside).
@@ -50,7 +50,7 @@ struct LayoutSpec {
 
 // The realised layout: every wall (the arena boundary included) and the arena bounds.
 struct Layout {
-  LayoutSpec spec;                       // with defaults filled in
+  LayoutSpec spec;  // with defaults filled in
   std::vector<Obstacle> obstacles;
   Eigen::Vector2d min_corner, max_corner;  // axis-aligned bounds of the walkable arena
 

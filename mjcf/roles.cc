@@ -34,8 +34,6 @@ std::optional<Role> ParseRole(std::string_view name) {
   return std::nullopt;
 }
 
-double CircumscribedRadius(double length, double width) {
-  return 0.5 * std::hypot(length, width);
-}
+double CircumscribedRadius(double length, double width) { return 0.5 * std::hypot(length, width); }
 
 }  // namespace sage

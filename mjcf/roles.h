@@ -12,12 +12,12 @@ enum class Role : int { kPha = 0, kHnaa = 1, kSsaa = 2, kRobot = 3 };
 inline constexpr int kNumRoles = 4;
 
 struct RoleTraits {
-  std::string_view name;   // "PHA", "HNAA", "SSAA", "robot": the spelling of scenario files
-  double length;           // default footprint along the heading (m)
-  double width;            // default footprint across the heading (m)
-  double sigma_lon;        // forward social ellipse, longitudinal semi-axis (m); 0 for robots
-  double sigma_lat;        // lateral semi-axis (m); 0 for robots
-  double nominal_speed;    // preferred speed of the social-force behaviour (m/s)
+  std::string_view name;  // "PHA", "HNAA", "SSAA", "robot": the spelling of scenario files
+  double length;          // default footprint along the heading (m)
+  double width;           // default footprint across the heading (m)
+  double sigma_lon;       // forward social ellipse, longitudinal semi-axis (m); 0 for robots
+  double sigma_lat;       // lateral semi-axis (m); 0 for robots
+  double nominal_speed;   // preferred speed of the social-force behaviour (m/s)
   std::array<float, 4> rgba;
 };
 

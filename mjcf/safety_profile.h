@@ -10,13 +10,13 @@ namespace sage {
 
 struct SafetyProfile {
   std::string name = "sim";
-  double d_safe = 0.30;           // clearance added to the circumscribed radii (m)
-  double v_max = 3.0;             // speed limit (m/s)
-  double d_goal = 0.5;            // waypoint tolerance (m)
-  double v_lat_max = 0.15;        // body-frame lateral (slip) speed limit (m/s)
-  double omega_max = 1.2;         // yaw-rate limit (rad/s)
-  double personal_radius = 1.2;   // Hall's personal zone, for PIR (m)
-  double w_r2r = 1.5;             // robot-robot weight of the collision energy
+  double d_safe = 0.30;          // clearance added to the circumscribed radii (m)
+  double v_max = 3.0;            // speed limit (m/s)
+  double d_goal = 0.5;           // waypoint tolerance (m)
+  double v_lat_max = 0.15;       // body-frame lateral (slip) speed limit (m/s)
+  double omega_max = 1.2;        // yaw-rate limit (rad/s)
+  double personal_radius = 1.2;  // Hall's personal zone, for PIR (m)
+  double w_r2r = 1.5;            // robot-robot weight of the collision energy
 };
 
 // "eth_ucy" (0.45, 2.5, 0.5), "sim" (0.30, 3.0, 0.5), "sdd" (0.35, 3.0, 0.6; w_r2r 1.0).

@@ -97,7 +97,6 @@ Json ParseScenarioJson(const std::string& text, const std::string& source) {
   }
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // DOM to Scenario: every accessor names the field it reads in its errors.
 

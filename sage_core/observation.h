@@ -13,9 +13,9 @@
 
 namespace sage {
 
-inline constexpr int kObsSteps = 8;    // T_obs
-inline constexpr int kPredSteps = 12;  // T_pred
-inline constexpr double kStepDt = 0.4; // seconds per step
+inline constexpr int kObsSteps = 8;     // T_obs
+inline constexpr int kPredSteps = 12;   // T_pred
+inline constexpr double kStepDt = 0.4;  // seconds per step
 
 // Index kObsSteps - 1 is t = 0 (now); index 0 is t = -7. Invalid steps (the agent was not yet
 // observed) hold a copy of the earliest valid position, so a consumer that ignores the mask still

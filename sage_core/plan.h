@@ -29,8 +29,8 @@ struct PlanSet {
   std::vector<JointSample> unguided_robot_samples;
   std::vector<double> sample_energy;  // guidance energy J of each sample, when computed
   int chosen_sample = 0;
-  JointSample chosen;                 // [robot]: the plan to execute
-  std::string choice;                 // how it was chosen, e.g. "lowest energy J = 3.21"
+  JointSample chosen;  // [robot]: the plan to execute
+  std::string choice;  // how it was chosen, e.g. "lowest energy J = 3.21"
   PlanTiming timing;
 };
 

@@ -36,7 +36,8 @@ RuntimeReport ConfigureRuntime(int threads) {
   report.blas_threads = -1;
   if (openblas_set_num_threads != nullptr) {
     openblas_set_num_threads(threads);
-    report.blas_threads = openblas_get_num_threads != nullptr ? openblas_get_num_threads() : threads;
+    report.blas_threads =
+        openblas_get_num_threads != nullptr ? openblas_get_num_threads() : threads;
   }
   report.cuda_available = torch::cuda::is_available();
   return report;

@@ -9,17 +9,16 @@
 namespace sage {
 
 const std::vector<std::string>& PlannerNames() {
-  static const std::vector<std::string> kNames = {
-      "sage", "sage_unguided", "constant_velocity", "constant_velocity_goal", "social_force"};
+  static const std::vector<std::string> kNames = {"sage", "sage_unguided", "constant_velocity",
+                                                  "constant_velocity_goal", "social_force"};
   return kNames;
 }
 
 std::unique_ptr<Planner> MakePlanner(const PlannerChoice& choice) {
   if (choice.name == "constant_velocity" || choice.name == "constant_velocity_goal") {
     ConstantVelocityOptions options;
-    options.mode = choice.name == "constant_velocity"
-                       ? ConstantVelocityOptions::Mode::kExtrapolate
-                       : ConstantVelocityOptions::Mode::kTowardGoal;
+    options.mode = choice.name == "constant_velocity" ? ConstantVelocityOptions::Mode::kExtrapolate
+                                                      : ConstantVelocityOptions::Mode::kTowardGoal;
     return std::make_unique<ConstantVelocityPlanner>(options);
   }
   if (choice.name == "social_force") return std::make_unique<SocialForcePlanner>();

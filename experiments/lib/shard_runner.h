@@ -1,6 +1,7 @@
 // Runs the cells of an experiment table as independent shards that survive being killed: each
-// finished cell is one JSON file written atomically, so a rerun skips it and a merge reads them all.
-// Works unchanged under GNU parallel (`--shard {}/N`) or a Slurm array (`$SLURM_ARRAY_TASK_ID`).
+// finished cell is one JSON file written atomically, so a rerun skips it and a merge reads them
+// all. Works unchanged under GNU parallel (`--shard {}/N`) or a Slurm array
+// (`$SLURM_ARRAY_TASK_ID`).
 #pragma once
 
 #include <functional>
@@ -28,9 +29,9 @@ struct TableCell {
 };
 
 struct ShardRunOptions {
-  std::string out_dir;    // results in <out_dir>/cells/<key>.json
-  bool progress = true;   // a progress line (done/total, rate, ETA) on stderr
-  std::string label;      // shown in the progress line
+  std::string out_dir;   // results in <out_dir>/cells/<key>.json
+  bool progress = true;  // a progress line (done/total, rate, ETA) on stderr
+  std::string label;     // shown in the progress line
 };
 
 struct ShardRunReport {

@@ -26,21 +26,18 @@ void CheckShape(const torch::Tensor& t, const std::vector<int64_t>& shape,
   if (t.sizes() != torch::IntArrayRef(shape)) {
     std::ostringstream expected;
     expected << torch::IntArrayRef(shape);
-    throw std::invalid_argument("ComputeEnergy: " + name + " has shape " +
-                                ShapeString(t) + ", expected " +
-                                expected.str());
+    throw std::invalid_argument("ComputeEnergy: " + name + " has shape " + ShapeString(t) +
+                                ", expected " + expected.str());
   }
 }
 
 // phi(d; m) = exp(-d^2 / (2 sigma^2)) + relu(m - d)^2 from the squared
 // distance; the Gaussian needs no square root, the hinge uses the floored
 // distance.
-torch::Tensor CollisionPotential(const torch::Tensor& d2,
-                                 const torch::Tensor& margin,
+torch::Tensor CollisionPotential(const torch::Tensor& d2, const torch::Tensor& margin,
                                  double sigma_col) {
   const torch::Tensor d = torch::sqrt(d2 + kNormFloorSquared);
-  return torch::exp(-d2 / (2.0 * sigma_col * sigma_col)) +
-         torch::relu(margin - d).pow(2);
+  return torch::exp(-d2 / (2.0 * sigma_col * sigma_col)) + torch::relu(margin - d).pow(2);
 }
 
 torch::Tensor HingeSquared(const torch::Tensor& value, double limit) {
@@ -49,23 +46,18 @@ torch::Tensor HingeSquared(const torch::Tensor& value, double limit) {
 
 }  // namespace
 
-EnergyTerms ComputeEnergy(const EnergyContext& context,
-                          const torch::Tensor& robot_vel,
-                          const torch::Tensor& entity_vel,
-                          const EnergyWeights& weights) {
+EnergyTerms ComputeEnergy(const EnergyContext& context, const torch::Tensor& robot_vel,
+                          const torch::Tensor& entity_vel, const EnergyWeights& weights) {
   if (!robot_vel.defined() || robot_vel.dim() != 4 || robot_vel.size(3) != 2) {
-    throw std::invalid_argument(
-        "ComputeEnergy: robot_vel must be [N, R, T, 2], got " +
-        (robot_vel.defined() ? ShapeString(robot_vel) : "undefined"));
+    throw std::invalid_argument("ComputeEnergy: robot_vel must be [N, R, T, 2], got " +
+                                (robot_vel.defined() ? ShapeString(robot_vel) : "undefined"));
   }
   const int64_t n = robot_vel.size(0);
   const int64_t r = robot_vel.size(1);
   const int64_t t_len = robot_vel.size(2);
-  if (t_len < 1)
-    throw std::invalid_argument("ComputeEnergy: robot_vel has no time steps");
+  if (t_len < 1) throw std::invalid_argument("ComputeEnergy: robot_vel has no time steps");
   if (!entity_vel.defined() || entity_vel.dim() != 4) {
-    throw std::invalid_argument(
-        "ComputeEnergy: entity_vel must be [N, E, T, 2]");
+    throw std::invalid_argument("ComputeEnergy: entity_vel must be [N, E, T, 2]");
   }
   const int64_t e = entity_vel.size(1);
   CheckShape(entity_vel, {n, e, t_len, 2}, "entity_vel");
@@ -79,17 +71,12 @@ EnergyTerms ComputeEnergy(const EnergyContext& context,
   CheckShape(context.entity_sigma, {n, e, 2}, "context.entity_sigma");
   CheckShape(context.entity_mask, {n, e}, "context.entity_mask");
   if (context.entity_step_mask.defined()) {
-    CheckShape(context.entity_step_mask, {n, e, t_len},
-               "context.entity_step_mask");
+    CheckShape(context.entity_step_mask, {n, e, t_len}, "context.entity_step_mask");
   }
-  if (!(context.dt > 0.0))
-    throw std::invalid_argument("ComputeEnergy: context.dt must be > 0");
+  if (!(context.dt > 0.0)) throw std::invalid_argument("ComputeEnergy: context.dt must be > 0");
 
-  const auto opts = torch::TensorOptions()
-                        .dtype(robot_vel.dtype())
-                        .device(robot_vel.device());
-  const auto bool_opts =
-      torch::TensorOptions().dtype(torch::kBool).device(robot_vel.device());
+  const auto opts = torch::TensorOptions().dtype(robot_vel.dtype()).device(robot_vel.device());
+  const auto bool_opts = torch::TensorOptions().dtype(torch::kBool).device(robot_vel.device());
   const double dt = context.dt;
   const SafetyProfile& profile = context.profile;
 
@@ -101,34 +88,23 @@ EnergyTerms ComputeEnergy(const EnergyContext& context,
   const torch::Tensor emask = context.entity_mask.to(bool_opts);  // [N, E]
   const torch::Tensor rmask3 = rmask.unsqueeze(-1);
   const torch::Tensor emask3 = emask.unsqueeze(-1);
-  const torch::Tensor rv =
-      torch::where(rmask3.unsqueeze(-1), robot_vel, 0.0);  // [N, R, T, 2]
-  const torch::Tensor ev = torch::where(
-      emask3.unsqueeze(-1), entity_vel.to(opts), 0.0);  // [N, E, T, 2]
-  const torch::Tensor rp0 =
-      torch::where(rmask3, context.robot_p0.to(opts), 0.0);
-  const torch::Tensor ep0 =
-      torch::where(emask3, context.entity_p0.to(opts), 0.0);
-  const torch::Tensor rgoal =
-      torch::where(rmask3, context.robot_goal.to(opts), 0.0);
-  const torch::Tensor rtheta0 =
-      torch::where(rmask, context.robot_theta0.to(opts), 0.0);
-  const torch::Tensor rrad =
-      torch::where(rmask, context.robot_radius.to(opts), 0.0);
-  const torch::Tensor erad =
-      torch::where(emask, context.entity_radius.to(opts), 0.0);
-  const torch::Tensor esigma =
-      torch::where(emask3, context.entity_sigma.to(opts), 1.0);
+  const torch::Tensor rv = torch::where(rmask3.unsqueeze(-1), robot_vel, 0.0);  // [N, R, T, 2]
+  const torch::Tensor ev =
+      torch::where(emask3.unsqueeze(-1), entity_vel.to(opts), 0.0);  // [N, E, T, 2]
+  const torch::Tensor rp0 = torch::where(rmask3, context.robot_p0.to(opts), 0.0);
+  const torch::Tensor ep0 = torch::where(emask3, context.entity_p0.to(opts), 0.0);
+  const torch::Tensor rgoal = torch::where(rmask3, context.robot_goal.to(opts), 0.0);
+  const torch::Tensor rtheta0 = torch::where(rmask, context.robot_theta0.to(opts), 0.0);
+  const torch::Tensor rrad = torch::where(rmask, context.robot_radius.to(opts), 0.0);
+  const torch::Tensor erad = torch::where(emask, context.entity_radius.to(opts), 0.0);
+  const torch::Tensor esigma = torch::where(emask3, context.entity_sigma.to(opts), 1.0);
 
   // p^t = p^0 + dt * sum_{tau <= t} v^tau, t = 1..T.
-  const torch::Tensor rp =
-      rp0.unsqueeze(2) + dt * torch::cumsum(rv, 2);  // [N, R, T, 2]
-  const torch::Tensor ep =
-      ep0.unsqueeze(2) + dt * torch::cumsum(ev, 2);  // [N, E, T, 2]
+  const torch::Tensor rp = rp0.unsqueeze(2) + dt * torch::cumsum(rv, 2);  // [N, R, T, 2]
+  const torch::Tensor ep = ep0.unsqueeze(2) + dt * torch::cumsum(ev, 2);  // [N, E, T, 2]
 
   // Robot-entity pair-times that count: [N, R, E, T].
-  torch::Tensor pair_re =
-      (rmask.unsqueeze(2) & emask.unsqueeze(1)).unsqueeze(-1);
+  torch::Tensor pair_re = (rmask.unsqueeze(2) & emask.unsqueeze(1)).unsqueeze(-1);
   if (context.entity_step_mask.defined()) {
     pair_re = pair_re & context.entity_step_mask.to(bool_opts).unsqueeze(1);
   }
@@ -147,8 +123,7 @@ EnergyTerms ComputeEnergy(const EnergyContext& context,
   terms.goal = zero;
 
   torch::Tensor rel_re;  // entity minus robot position, [N, R, E, T, 2]
-  if (weights.use_col || weights.use_soc)
-    rel_re = ep.unsqueeze(1) - rp.unsqueeze(2);
+  if (weights.use_col || weights.use_soc) rel_re = ep.unsqueeze(1) - rp.unsqueeze(2);
 
   if (weights.use_col) {
     const torch::Tensor d2 = rel_re.pow(2).sum(-1);  // [N, R, E, T]
@@ -159,22 +134,15 @@ EnergyTerms ComputeEnergy(const EnergyContext& context,
     if (weights.use_r2r && r > 1) {
       // [N, j, j', T]: robot j' minus robot j, counted once per unordered pair
       // (j < j').
-      const torch::Tensor d2_rr =
-          (rp.unsqueeze(1) - rp.unsqueeze(2)).pow(2).sum(-1);
+      const torch::Tensor d2_rr = (rp.unsqueeze(1) - rp.unsqueeze(2)).pow(2).sum(-1);
       const torch::Tensor margin_rr =
-          (profile.d_safe + rrad.unsqueeze(2) + rrad.unsqueeze(1))
-              .unsqueeze(-1);
-      const torch::Tensor upper =
-          torch::triu(torch::ones({r, r}, bool_opts), 1);
-      const torch::Tensor pair_rr =
-          (upper.unsqueeze(0) & rmask.unsqueeze(2) & rmask.unsqueeze(1))
-              .unsqueeze(-1)
-              .expand({n, r, r, t_len});
-      const torch::Tensor phi_rr =
-          CollisionPotential(d2_rr, margin_rr, weights.sigma_col);
-      terms.col =
-          terms.col +
-          weights.w_r2r * torch::where(pair_rr, phi_rr, 0.0).sum({1, 2, 3});
+          (profile.d_safe + rrad.unsqueeze(2) + rrad.unsqueeze(1)).unsqueeze(-1);
+      const torch::Tensor upper = torch::triu(torch::ones({r, r}, bool_opts), 1);
+      const torch::Tensor pair_rr = (upper.unsqueeze(0) & rmask.unsqueeze(2) & rmask.unsqueeze(1))
+                                        .unsqueeze(-1)
+                                        .expand({n, r, r, t_len});
+      const torch::Tensor phi_rr = CollisionPotential(d2_rr, margin_rr, weights.sigma_col);
+      terms.col = terms.col + weights.w_r2r * torch::where(pair_rr, phi_rr, 0.0).sum({1, 2, 3});
     }
   }
 
@@ -187,42 +155,31 @@ EnergyTerms ComputeEnergy(const EnergyContext& context,
     const torch::Tensor dy = rel_re.select(-1, 1);
     const torch::Tensor d_lon = cos_t * dx + sin_t * dy;
     const torch::Tensor d_lat = -sin_t * dx + cos_t * dy;
-    const torch::Tensor sigma_lon =
-        esigma.select(-1, 0).unsqueeze(1).unsqueeze(-1);  // [N,1,E,1]
-    const torch::Tensor sigma_lat =
-        esigma.select(-1, 1).unsqueeze(1).unsqueeze(-1);
+    const torch::Tensor sigma_lon = esigma.select(-1, 0).unsqueeze(1).unsqueeze(-1);  // [N,1,E,1]
+    const torch::Tensor sigma_lat = esigma.select(-1, 1).unsqueeze(1).unsqueeze(-1);
     const torch::Tensor gauss =
         torch::exp(-((d_lon / sigma_lon).pow(2) + (d_lat / sigma_lat).pow(2)));
     // The forward half-plane indicator is piecewise constant: it carries no
     // gradient.
-    terms.soc =
-        torch::where(pair_re & (d_lon >= 0.0), gauss, 0.0).sum({1, 2, 3});
+    terms.soc = torch::where(pair_re & (d_lon >= 0.0), gauss, 0.0).sum({1, 2, 3});
   }
 
   if (weights.use_kin) {
-    const torch::Tensor speed =
-        torch::sqrt(vx.pow(2) + vy.pow(2) + kNormFloorSquared);
+    const torch::Tensor speed = torch::sqrt(vx.pow(2) + vy.pow(2) + kNormFloorSquared);
     // v_lat^t against the previous heading; theta^0 is the observed heading.
     const torch::Tensor theta_prev =
-        torch::cat({rtheta0.unsqueeze(-1),
-                    theta.index({Slice(), Slice(), Slice(None, -1)})},
-                   -1);
-    const torch::Tensor v_lat =
-        -vx * torch::sin(theta_prev) + vy * torch::cos(theta_prev);
-    torch::Tensor per_step =
-        HingeSquared(speed, profile.v_max) +
-        HingeSquared(torch::abs(v_lat), profile.v_lat_max);  // [N, R, T]
+        torch::cat({rtheta0.unsqueeze(-1), theta.index({Slice(), Slice(), Slice(None, -1)})}, -1);
+    const torch::Tensor v_lat = -vx * torch::sin(theta_prev) + vy * torch::cos(theta_prev);
+    torch::Tensor per_step = HingeSquared(speed, profile.v_max) +
+                             HingeSquared(torch::abs(v_lat), profile.v_lat_max);  // [N, R, T]
     torch::Tensor kin = torch::where(rmask3, per_step, 0.0).sum({1, 2});
     if (t_len > 1) {
       // omega^1 = 0 (no penalty); omega^t = wrap(theta^t - theta^{t-1}) / dt
       // for t >= 2.
-      const torch::Tensor dtheta =
-          theta.index({Slice(), Slice(), Slice(1, None)}) -
-          theta.index({Slice(), Slice(), Slice(None, -1)});
-      const torch::Tensor omega =
-          torch::atan2(torch::sin(dtheta), torch::cos(dtheta)) / dt;
-      const torch::Tensor omega_pen =
-          HingeSquared(torch::abs(omega), profile.omega_max);
+      const torch::Tensor dtheta = theta.index({Slice(), Slice(), Slice(1, None)}) -
+                                   theta.index({Slice(), Slice(), Slice(None, -1)});
+      const torch::Tensor omega = torch::atan2(torch::sin(dtheta), torch::cos(dtheta)) / dt;
+      const torch::Tensor omega_pen = HingeSquared(torch::abs(omega), profile.omega_max);
       kin = kin + torch::where(rmask3, omega_pen, 0.0).sum({1, 2});
     }
     terms.kin = kin;

@@ -11,8 +11,8 @@ namespace sage {
 struct GuidanceConfig {
   bool enabled = true;
   double lambda = 0.05;
-  double grad_clip = 1.0;        // trajectory-wise L2 norm bound on g
-  double step_clip = 0.05;       // trajectory-wise L2 norm bound on lambda g
+  double grad_clip = 1.0;          // trajectory-wise L2 norm bound on g
+  double step_clip = 0.05;         // trajectory-wise L2 norm bound on lambda g
   double speed_cap_factor = 1.25;  // Pi_vel caps robot speeds at this times v_max
   EnergyWeights weights;
 };

@@ -26,12 +26,10 @@ inline Pose2 DriveExactly(const Pose2& pose, double left, double right,
   Pose2 next = pose;
   next.yaw = pose.yaw + omega * dt;
   if (std::abs(omega) < 1e-12) {
-    next.position +=
-        v * dt * Eigen::Vector2d(std::cos(pose.yaw), std::sin(pose.yaw));
+    next.position += v * dt * Eigen::Vector2d(std::cos(pose.yaw), std::sin(pose.yaw));
   } else {
-    next.position +=
-        (v / omega) * Eigen::Vector2d(std::sin(next.yaw) - std::sin(pose.yaw),
-                                      std::cos(pose.yaw) - std::cos(next.yaw));
+    next.position += (v / omega) * Eigen::Vector2d(std::sin(next.yaw) - std::sin(pose.yaw),
+                                                   std::cos(pose.yaw) - std::cos(next.yaw));
   }
   return next;
 }
@@ -44,9 +42,8 @@ struct ClosedLoopStep {
 
 // Runs the tracker from `start` at t0 for `duration` seconds, one command every
 // control_dt.
-inline std::vector<ClosedLoopStep> RunClosedLoop(DiffDriveTracker& tracker,
-                                                 const Pose2& start, double t0,
-                                                 double duration,
+inline std::vector<ClosedLoopStep> RunClosedLoop(DiffDriveTracker& tracker, const Pose2& start,
+                                                 double t0, double duration,
                                                  double control_dt = 0.02) {
   std::vector<ClosedLoopStep> steps;
   Pose2 pose = start;
@@ -55,8 +52,8 @@ inline std::vector<ClosedLoopStep> RunClosedLoop(DiffDriveTracker& tracker,
     const double t = t0 + i * control_dt;
     const TrackerCommand command = tracker.Compute(pose, t);
     steps.push_back({t, pose, command});
-    pose = DriveExactly(pose, command.wheels.left, command.wheels.right,
-                        tracker.params(), control_dt);
+    pose =
+        DriveExactly(pose, command.wheels.left, command.wheels.right, tracker.params(), control_dt);
   }
   return steps;
 }

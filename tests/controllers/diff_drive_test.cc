@@ -28,16 +28,14 @@ TEST(DiffDriveTest, BodyFromWheelsInvertsWheelsFromBody) {
   const BodyVelocity b = BodyFromWheelSpeeds({8.9, 11.1}, kRobot);
   EXPECT_NEAR(b.v, 1.0, 1e-12);
   EXPECT_NEAR(b.omega, 0.5, 1e-12);
-  const BodyVelocity r =
-      BodyFromWheelSpeeds(WheelSpeedsFromBody(-0.7, 2.3, kRobot), kRobot);
+  const BodyVelocity r = BodyFromWheelSpeeds(WheelSpeedsFromBody(-0.7, 2.3, kRobot), kRobot);
   EXPECT_NEAR(r.v, -0.7, 1e-12);
   EXPECT_NEAR(r.omega, 2.3, 1e-12);
 }
 
 TEST(DiffDriveTest, RejectsNonPositiveOrNonFiniteParameters) {
   EXPECT_NO_THROW(ValidateDiffDriveParams(kRobot));
-  EXPECT_THROW(ValidateDiffDriveParams(DiffDriveParams{}),
-               std::invalid_argument);
+  EXPECT_THROW(ValidateDiffDriveParams(DiffDriveParams{}), std::invalid_argument);
   DiffDriveParams p = kRobot;
   p.wheel_radius = 0.0;
   EXPECT_THROW(ValidateDiffDriveParams(p), std::invalid_argument);

@@ -42,12 +42,11 @@ ErrorStats Stats(const std::vector<double>& errors) {
 }
 
 void Report(const char* what, const ErrorStats& s) {
-  std::printf("[ figures  ] %s: cross-track RMS %.2f mm, max %.2f mm\n", what,
-              1e3 * s.rms, 1e3 * s.max);
+  std::printf("[ figures  ] %s: cross-track RMS %.2f mm, max %.2f mm\n", what, 1e3 * s.rms,
+              1e3 * s.max);
 }
 
-void ExpectWithinLimits(const TrackerCommand& c,
-                        const DiffDriveTracker& tracker) {
+void ExpectWithinLimits(const TrackerCommand& c, const DiffDriveTracker& tracker) {
   EXPECT_LE(std::abs(c.v), tracker.limits().v_max + 1e-12);
   EXPECT_LE(std::abs(c.omega), tracker.limits().omega_max + 1e-12);
   EXPECT_LE(std::abs(c.wheels.left), tracker.params().wheel_max_speed + 1e-9);
@@ -60,11 +59,9 @@ class StraightLineTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(StraightLineTest, ConvergesFromLateralOffsetAndHeadingError) {
   DiffDriveTracker tracker(TestRobot());
-  tracker.SetPlan({0, 0}, 0.0, std::vector<Eigen::Vector2d>(25, {1.0, 0.0}),
-                  kDt, 0.0);
+  tracker.SetPlan({0, 0}, 0.0, std::vector<Eigen::Vector2d>(25, {1.0, 0.0}), kDt, 0.0);
   const double initial_heading = GetParam() * kDeg;
-  const auto run =
-      RunClosedLoop(tracker, {{0.0, 0.5}, initial_heading}, 0.0, 10.0);
+  const auto run = RunClosedLoop(tracker, {{0.0, 0.5}, initial_heading}, 0.0, 10.0);
   // Linearised about the line (v_r = 1 m/s) the cross-track error obeys
   // e'' + k_theta e' + k_y e = 0: damping 3 / (2 * 2.5) = 0.6, envelope
   // exp(-1.5 t). From 0.5 m that is 0.5 / sqrt(1 - 0.36) * exp(-6) = 1.6 mm at
@@ -77,8 +74,7 @@ TEST_P(StraightLineTest, ConvergesFromLateralOffsetAndHeadingError) {
     if (step.t < 4.0) continue;
     cross_track.push_back(step.pose.position.y());
     EXPECT_LT(std::abs(step.pose.position.y()), 0.02) << "t = " << step.t;
-    EXPECT_LT(std::abs(WrapAngle(step.pose.yaw)), 1.0 * kDeg)
-        << "t = " << step.t;
+    EXPECT_LT(std::abs(WrapAngle(step.pose.yaw)), 1.0 * kDeg) << "t = " << step.t;
     EXPECT_LT(std::abs(step.command.error.along), 0.02) << "t = " << step.t;
   }
   const ErrorStats s = Stats(cross_track);
@@ -88,8 +84,7 @@ TEST_P(StraightLineTest, ConvergesFromLateralOffsetAndHeadingError) {
   EXPECT_LT(s.rms, 0.005);
 }
 
-INSTANTIATE_TEST_SUITE_P(HeadingErrors, StraightLineTest,
-                         ::testing::Values(20.0, -20.0));
+INSTANTIATE_TEST_SUITE_P(HeadingErrors, StraightLineTest, ::testing::Values(20.0, -20.0));
 
 // 1 m/s with a turn rate of 0.5 rad/s: planned velocities of unit length whose
 // directions rotate by 0.2 rad per step, v^k at angle 0.5 (k - 1/2) dt, the
@@ -115,8 +110,7 @@ std::vector<double> TrackArc(HeadingTiming timing, double settle) {
   const double radius = 0.5 * kDt / std::sin(0.1);
   const Eigen::Vector2d centre(0.0, radius);
   std::vector<double> radial;
-  for (const auto& step :
-       RunClosedLoop(tracker, {{0.0, -0.3}, 0.2}, 0.0, 16.0)) {
+  for (const auto& step : RunClosedLoop(tracker, {{0.0, -0.3}, 0.2}, 0.0, 16.0)) {
     ExpectWithinLimits(step.command, tracker);
     if (step.t >= settle) {
       radial.push_back((step.pose.position - centre).norm() - radius);
@@ -129,8 +123,7 @@ TEST(DiffDriveTrackerTest, ConvergesOntoACircularArc) {
   // A unicycle cannot follow the polygon's corners; it settles on a circle
   // between the chords' midpoints (1.0 cm inside) and the knots, so within
   // about a centimetre.
-  const std::vector<double> radial =
-      TrackArc(HeadingTiming::kSegmentMidpoint, 6.0);
+  const std::vector<double> radial = TrackArc(HeadingTiming::kSegmentMidpoint, 6.0);
   for (double e : radial) EXPECT_LT(std::abs(e), 0.012);
   Report("arc (midpoint heading timing), t >= 6 s", Stats(radial));
 }
@@ -166,8 +159,8 @@ std::vector<double> ReplanOnArc(HeadingTiming timing) {
     tracker.SetPlan(pose.position, pose.yaw, velocities, kDt, t_start, options);
     const auto run = RunClosedLoop(tracker, pose, t_start, kDt);
     const TrackerCommand& last = run.back().command;
-    pose = testing::DriveExactly(run.back().pose, last.wheels.left,
-                                 last.wheels.right, tracker.params(), 0.02);
+    pose = testing::DriveExactly(run.back().pose, last.wheels.left, last.wheels.right,
+                                 tracker.params(), 0.02);
     if (t_start >= 2.0) {
       step_errors.push_back((pose.position - tracker.plan().knots()[1]).norm());
     }
@@ -179,10 +172,8 @@ TEST(DiffDriveTrackerTest, ReplanningExecutesEachFirstStep) {
   // Midpoint timing ends each 0.4 s step within a few mm of p^1 (the chord's
   // bow is 1 cm); segment-end timing, whose heading lags, misses it by
   // centimetres.
-  const std::vector<double> midpoint =
-      ReplanOnArc(HeadingTiming::kSegmentMidpoint);
-  const std::vector<double> segment_end =
-      ReplanOnArc(HeadingTiming::kSegmentEnd);
+  const std::vector<double> midpoint = ReplanOnArc(HeadingTiming::kSegmentMidpoint);
+  const std::vector<double> segment_end = ReplanOnArc(HeadingTiming::kSegmentEnd);
   for (double e : midpoint) EXPECT_LT(e, 0.006);
   for (double e : segment_end) EXPECT_GT(e, 0.015);
   std::printf(
@@ -216,8 +207,7 @@ TEST(DiffDriveTrackerTest, ControlLawByHand) {
 }
 
 // The command of a tracker with no effective limits, for comparison.
-TrackerCommand Unlimited(const Eigen::Vector2d& plan_velocity,
-                         const Pose2& pose) {
+TrackerCommand Unlimited(const Eigen::Vector2d& plan_velocity, const Pose2& pose) {
   TrackerLimits huge;
   huge.v_max = huge.omega_max = 1e9;
   DiffDriveTracker tracker({0.10, 0.44, 1e9}, {}, huge);
@@ -237,8 +227,7 @@ TEST(DiffDriveTrackerTest, WheelSaturationKeepsCurvatureAndWheelRatio) {
   const TrackerCommand c = tracker.Compute(pose, 0.1);
   EXPECT_TRUE(c.saturated);
   EXPECT_NEAR(c.wheels.right, 32.0, 1e-9);  // the binding limit, exactly
-  EXPECT_NEAR(c.wheels.left / c.wheels.right,
-              raw.wheels.left / raw.wheels.right, 1e-14);
+  EXPECT_NEAR(c.wheels.left / c.wheels.right, raw.wheels.left / raw.wheels.right, 1e-14);
   EXPECT_NEAR(c.omega / c.v, raw.omega / raw.v, 1e-14);  // curvature
   EXPECT_NEAR(c.v, raw.v * 32.0 / raw.wheels.right, 1e-12);
   ExpectWithinLimits(c, tracker);
@@ -257,8 +246,7 @@ TEST(DiffDriveTrackerTest, YawRateSaturationScalesSpeedByTheSameFactor) {
   EXPECT_TRUE(c.saturated);
   EXPECT_NEAR(c.omega, 2.5, 1e-12);
   EXPECT_NEAR(c.v, raw.v * 2.5 / raw.omega, 1e-12);
-  EXPECT_NEAR(c.wheels.left / c.wheels.right,
-              raw.wheels.left / raw.wheels.right, 1e-14);
+  EXPECT_NEAR(c.wheels.left / c.wheels.right, raw.wheels.left / raw.wheels.right, 1e-14);
 }
 
 TEST(DiffDriveTrackerTest, SpeedSaturationAtVMax) {
@@ -282,8 +270,7 @@ TEST(DiffDriveTrackerTest, StationaryPlanHoldsPosition) {
   const Eigen::Vector2d p0(1.0, -2.0);
   const double theta0 = 0.4;
   DiffDriveTracker tracker(TestRobot());
-  tracker.SetPlan(p0, theta0, std::vector<Eigen::Vector2d>(12, {0, 0}), kDt,
-                  0.0);
+  tracker.SetPlan(p0, theta0, std::vector<Eigen::Vector2d>(12, {0, 0}), kDt, 0.0);
   const auto still = RunClosedLoop(tracker, {p0, theta0}, -1.0, 6.0);
   for (const auto& step : still) {
     EXPECT_EQ(step.command.v, 0.0);
@@ -294,8 +281,7 @@ TEST(DiffDriveTrackerTest, StationaryPlanHoldsPosition) {
   // error by exactly (1 - 0.02 k_x) per step, so 100 steps leave 0.1 * 0.97^100
   // = 4.76 mm; the robot does not turn on the spot.
   const Eigen::Vector2d heading(std::cos(theta0), std::sin(theta0));
-  const auto run =
-      RunClosedLoop(tracker, {p0 - 0.1 * heading, theta0}, 0.0, 2.02);
+  const auto run = RunClosedLoop(tracker, {p0 - 0.1 * heading, theta0}, 0.0, 2.02);
   ASSERT_EQ(run.size(), 101u);
   EXPECT_NEAR(run.back().command.error.along, 0.1 * std::pow(0.97, 100), 1e-12);
   for (const auto& step : run) {
@@ -309,15 +295,13 @@ TEST(DiffDriveTrackerTest, HoldsThePlansFinalPoseAfterItEnds) {
   // robot starts 0.1 m to the side and keeps going for 6 s after the end.
   const Eigen::Vector2d direction(std::cos(0.5), std::sin(0.5));
   DiffDriveTracker tracker(TestRobot());
-  tracker.SetPlan({0, 0}, 0.5, std::vector<Eigen::Vector2d>(10, direction), kDt,
-                  0.0);
+  tracker.SetPlan({0, 0}, 0.5, std::vector<Eigen::Vector2d>(10, direction), kDt, 0.0);
   const Eigen::Vector2d final_knot = 4.0 * direction;
   const Eigen::Vector2d side(-direction.y(), direction.x());
   const auto run = RunClosedLoop(tracker, {0.1 * side, 0.5}, 0.0, 10.0);
   for (const auto& step : run) {
     if (step.t < 4.0) continue;
-    EXPECT_LT((step.command.reference.pose.position - final_knot).norm(),
-              1e-12);
+    EXPECT_LT((step.command.reference.pose.position - final_knot).norm(), 1e-12);
     EXPECT_EQ(step.command.reference.v_ref, 0.0);
   }
   const auto& last = run.back();
@@ -331,8 +315,7 @@ TEST(DiffDriveTrackerTest, AccelerationLimitsBoundEveryChange) {
   limits.linear_acceleration_max = 1.0;   // m/s^2
   limits.angular_acceleration_max = 2.0;  // rad/s^2
   DiffDriveTracker tracker(TestRobot(), {}, limits);
-  tracker.SetPlan({0, 0}, 0.0, std::vector<Eigen::Vector2d>(25, {1.0, 0.0}),
-                  kDt, 0.0);
+  tracker.SetPlan({0, 0}, 0.0, std::vector<Eigen::Vector2d>(25, {1.0, 0.0}), kDt, 0.0);
   tracker.SetCurrentVelocity(0.0, 0.0, 0.0);  // at rest
   const auto run = RunClosedLoop(tracker, {{0.0, 0.2}, 0.0}, 0.0, 9.0);
   EXPECT_EQ(run.front().command.v, 0.0);  // no time has passed yet
@@ -340,8 +323,7 @@ TEST(DiffDriveTrackerTest, AccelerationLimitsBoundEveryChange) {
   EXPECT_NEAR(run[1].command.v, 0.02, 1e-12);  // 1 m/s^2 for 20 ms
   for (size_t i = 1; i < run.size(); ++i) {
     EXPECT_LE(std::abs(run[i].command.v - run[i - 1].command.v), 0.02 + 1e-12);
-    EXPECT_LE(std::abs(run[i].command.omega - run[i - 1].command.omega),
-              0.04 + 1e-12);
+    EXPECT_LE(std::abs(run[i].command.omega - run[i - 1].command.omega), 0.04 + 1e-12);
     ExpectWithinLimits(run[i].command, tracker);
   }
   // It still catches the reference up.
@@ -359,12 +341,10 @@ TEST(DiffDriveTrackerTest, RejectsBadConfigurationAndInput) {
   EXPECT_THROW(DiffDriveTracker(TestRobot(), gains), std::invalid_argument);
   TrackerLimits limits;
   limits.omega_max = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(DiffDriveTracker(TestRobot(), {}, limits),
-               std::invalid_argument);
+  EXPECT_THROW(DiffDriveTracker(TestRobot(), {}, limits), std::invalid_argument);
   limits = {};
   limits.linear_acceleration_max = 0.0;
-  EXPECT_THROW(DiffDriveTracker(TestRobot(), {}, limits),
-               std::invalid_argument);
+  EXPECT_THROW(DiffDriveTracker(TestRobot(), {}, limits), std::invalid_argument);
 
   DiffDriveTracker tracker(TestRobot());
   EXPECT_FALSE(tracker.has_plan());

@@ -24,8 +24,7 @@ ReferenceOptions Timing(HeadingTiming timing) {
 
 TEST(ReferenceTrajectoryTest, PositionsIntegrateThePlanPiecewiseLinearly) {
   const double t0 = 12.4;
-  const ReferenceTrajectory ref({1.0, 2.0}, 0.0,
-                                {{1.0, 0.0}, {0.5, 0.5}, {0.0, -2.0}}, kDt, t0);
+  const ReferenceTrajectory ref({1.0, 2.0}, 0.0, {{1.0, 0.0}, {0.5, 0.5}, {0.0, -2.0}}, kDt, t0);
   ASSERT_EQ(ref.knots().size(), 4u);
   // p^t = p^0 + dt sum v^tau.
   EXPECT_TRUE(ref.knots()[1].isApprox(Eigen::Vector2d(1.4, 2.0)));
@@ -33,14 +32,11 @@ TEST(ReferenceTrajectoryTest, PositionsIntegrateThePlanPiecewiseLinearly) {
   EXPECT_TRUE(ref.knots()[3].isApprox(Eigen::Vector2d(1.6, 1.4)));
   EXPECT_DOUBLE_EQ(ref.end_time(), t0 + 3 * kDt);
   for (int t = 0; t < 3; ++t) {
-    EXPECT_LT((ref.Sample(t0 + t * kDt).pose.position - ref.knots()[t]).norm(),
-              1e-12);
+    EXPECT_LT((ref.Sample(t0 + t * kDt).pose.position - ref.knots()[t]).norm(), 1e-12);
   }
   // A quarter of the way into segment 2 (v^2 = (0.5, 0.5)).
-  EXPECT_LT(
-      (ref.Sample(t0 + 1.25 * kDt).pose.position - Eigen::Vector2d(1.45, 2.05))
-          .norm(),
-      1e-12);
+  EXPECT_LT((ref.Sample(t0 + 1.25 * kDt).pose.position - Eigen::Vector2d(1.45, 2.05)).norm(),
+            1e-12);
 }
 
 TEST(ReferenceTrajectoryTest, MidpointTimingReachesEachHeadingMidSegment) {
@@ -81,8 +77,7 @@ TEST(ReferenceTrajectoryTest, SegmentEndTimingReachesEachHeadingAtItsKnot) {
 TEST(ReferenceTrajectoryTest, HeadingTurnsTheShortWayAcrossPi) {
   // Directions pi - atan(0.1), then -pi + atan(0.1): a left turn of 0.2 rad,
   // not a spin.
-  const ReferenceTrajectory ref({0, 0}, kPi, {{-1.0, 0.1}, {-1.0, -0.1}}, kDt,
-                                0.0);
+  const ReferenceTrajectory ref({0, 0}, kPi, {{-1.0, 0.1}, {-1.0, -0.1}}, kDt, 0.0);
   const ReferenceSample s = ref.Sample(kDt);  // between the two midpoints
   EXPECT_NEAR(s.omega_ref, 2 * std::atan(0.1) / kDt, 1e-5);
   EXPECT_NEAR(std::abs(s.pose.yaw), kPi, 1e-6);
@@ -92,8 +87,7 @@ TEST(ReferenceTrajectoryTest, HeadingTurnsTheShortWayAcrossPi) {
 TEST(ReferenceTrajectoryTest, NearZeroVelocityHoldsThePreviousHeading) {
   // v^1 is 2 cm/s of noise (below heading_min_speed = 0.05): theta^1 = theta^0
   // = 0.7. v^3 = 0 holds theta^2 = pi/2.
-  const ReferenceTrajectory ref(
-      {0, 0}, 0.7, {{0.01, -0.02}, {0.0, 1.0}, {0.0, 0.0}}, kDt, 0.0);
+  const ReferenceTrajectory ref({0, 0}, 0.7, {{0.01, -0.02}, {0.0, 1.0}, {0.0, 0.0}}, kDt, 0.0);
   ASSERT_EQ(ref.headings().size(), 4u);
   EXPECT_DOUBLE_EQ(ref.headings()[1], 0.7);
   EXPECT_NEAR(ref.headings()[2], kPi / 2, 1e-6);
@@ -122,8 +116,7 @@ TEST(ReferenceTrajectoryTest, HoldsStartBeforeAndFinalPoseAfterThePlan) {
   EXPECT_DOUBLE_EQ(before.pose.yaw, 0.25);
   EXPECT_EQ(before.v_ref, 0.0);
   EXPECT_EQ(before.omega_ref, 0.0);
-  for (double t :
-       {ref.end_time(), ref.end_time() + 0.01, ref.end_time() + 100.0}) {
+  for (double t : {ref.end_time(), ref.end_time() + 0.01, ref.end_time() + 100.0}) {
     const ReferenceSample after = ref.Sample(t);
     EXPECT_LT((after.pose.position - Eigen::Vector2d(2.4, 0.2)).norm(), 1e-12);
     EXPECT_NEAR(after.pose.yaw, kPi / 2, 1e-6);
@@ -132,8 +125,7 @@ TEST(ReferenceTrajectoryTest, HoldsStartBeforeAndFinalPoseAfterThePlan) {
   }
   // An empty plan holds the start pose at all times.
   const ReferenceTrajectory empty({3, 4}, -1.0, {}, kDt, t0);
-  EXPECT_TRUE(
-      empty.Sample(t0 + 1.0).pose.position.isApprox(Eigen::Vector2d(3, 4)));
+  EXPECT_TRUE(empty.Sample(t0 + 1.0).pose.position.isApprox(Eigen::Vector2d(3, 4)));
   EXPECT_DOUBLE_EQ(empty.Sample(t0 + 1.0).pose.yaw, -1.0);
 }
 
@@ -141,15 +133,14 @@ TEST(ReferenceTrajectoryTest, HoldsStartBeforeAndFinalPoseAfterThePlan) {
 // millisecond, checking that pose and heading never jump (the rate bounds the
 // step) and that omega_ref is the rate at which the heading actually changes.
 void ExpectContinuous(HeadingTiming timing) {
-  const std::vector<Eigen::Vector2d> plan = {
-      {1, 0},     {0.8, 0.6},   {-0.5, 1.0}, {-1, 0.05}, {-1, -0.3},
-      {0.0, 0.0}, {-0.2, -1.0}, {1.2, 0.1},  {-1.0, 0.0}};
+  const std::vector<Eigen::Vector2d> plan = {{1, 0},       {0.8, 0.6}, {-0.5, 1.0},
+                                             {-1, 0.05},   {-1, -0.3}, {0.0, 0.0},
+                                             {-0.2, -1.0}, {1.2, 0.1}, {-1.0, 0.0}};
   const double t0 = 1.0;
   const ReferenceTrajectory ref({0, 0}, 0.4, plan, kDt, t0, Timing(timing));
   double max_rate = 0.0;
   for (size_t i = 1; i < ref.headings().size(); ++i) {
-    max_rate =
-        std::max(max_rate, std::abs(ref.headings()[i] - ref.headings()[i - 1]));
+    max_rate = std::max(max_rate, std::abs(ref.headings()[i] - ref.headings()[i - 1]));
   }
   max_rate /= 0.5 * kDt;  // the shortest heading span is the first half-segment
   const double step = 1e-3;
@@ -158,8 +149,7 @@ void ExpectContinuous(HeadingTiming timing) {
     const ReferenceSample s = ref.Sample(t);
     const double turn = WrapAngle(s.pose.yaw - previous.pose.yaw);
     EXPECT_LE(std::abs(turn), max_rate * step + 1e-9) << "t = " << t;
-    EXPECT_LE((s.pose.position - previous.pose.position).norm(),
-              1.3 * step + 1e-9);
+    EXPECT_LE((s.pose.position - previous.pose.position).norm(), 1.3 * step + 1e-9);
     // Away from heading nodes the rate is constant over the step and integrates
     // exactly.
     if (std::abs(s.omega_ref - previous.omega_ref) < 1e-12) {
@@ -183,8 +173,7 @@ TEST(ReferenceTrajectoryTest, ReversalSlowsTheFeedforwardToZero) {
   EXPECT_NEAR(ref.Sample(0.5 * kDt).v_ref, 1.0, 1e-9);
   for (double f : {0.6, 0.75, 0.9, 1.1, 1.25, 1.4}) {
     const double swing = kPi * (f - 0.5);  // heading at f dt
-    EXPECT_NEAR(ref.Sample(f * kDt).v_ref, std::abs(std::cos(swing)), 1e-6)
-        << "f = " << f;
+    EXPECT_NEAR(ref.Sample(f * kDt).v_ref, std::abs(std::cos(swing)), 1e-6) << "f = " << f;
   }
   EXPECT_NEAR(ref.Sample(kDt).v_ref, 0.0, 1e-6);
   EXPECT_NEAR(ref.Sample(1.5 * kDt).v_ref, 1.0, 1e-6);  // heading pi, along it
@@ -198,20 +187,14 @@ TEST(ReferenceTrajectoryTest, ReversalSlowsTheFeedforwardToZero) {
 
 TEST(ReferenceTrajectoryTest, RejectsBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, 0.0, 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, nan}}, kDt, 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(ReferenceTrajectory({nan, 0}, 0.0, {{1, 0}}, kDt, 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(ReferenceTrajectory({0, 0}, nan, {{1, 0}}, kDt, 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, kDt, nan),
-               std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, nan}}, kDt, 0.0), std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({nan, 0}, 0.0, {{1, 0}}, kDt, 0.0), std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({0, 0}, nan, {{1, 0}}, kDt, 0.0), std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, kDt, nan), std::invalid_argument);
   ReferenceOptions bad;
   bad.heading_min_speed = -1.0;
-  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, kDt, 0.0, bad),
-               std::invalid_argument);
+  EXPECT_THROW(ReferenceTrajectory({0, 0}, 0.0, {{1, 0}}, kDt, 0.0, bad), std::invalid_argument);
   const ReferenceTrajectory ok({0, 0}, 0.0, {{1, 0}}, kDt, 0.0);
   EXPECT_THROW(ok.Sample(nan), std::invalid_argument);
 }

@@ -17,8 +17,7 @@ constexpr double kDt = 0.4;
 TEST(VelocityKinematicsTest, HeadingSpeedLateralAndYawRateByHand) {
   // v^1 = (3, 4): a 3-4-5 triangle, so sin(theta^1) = 0.8 and cos(theta^1) =
   // 0.6.
-  const auto k =
-      ComputeVelocityKinematics({{3.0, 4.0}, {0.0, 2.0}}, /*theta0=*/0.0, kDt);
+  const auto k = ComputeVelocityKinematics({{3.0, 4.0}, {0.0, 2.0}}, /*theta0=*/0.0, kDt);
   ASSERT_EQ(k.heading.size(), 2u);
   EXPECT_NEAR(k.heading[0], std::atan2(4.0, 3.0), 1e-6);
   EXPECT_NEAR(k.heading[1], kPi / 2, 1e-6);
@@ -44,21 +43,19 @@ TEST(VelocityKinematicsTest, FirstStepYawRateIsZeroWhateverTheta0) {
 TEST(VelocityKinematicsTest, YawRateWrapsAcrossPi) {
   // From just below +pi to just above -pi: a small left turn of 2 atan(0.1),
   // not a full spin.
-  const auto k =
-      ComputeVelocityKinematics({{-1.0, 0.1}, {-1.0, -0.1}}, kPi, kDt);
+  const auto k = ComputeVelocityKinematics({{-1.0, 0.1}, {-1.0, -0.1}}, kPi, kDt);
   EXPECT_NEAR(k.heading[0], kPi - std::atan(0.1), 1e-6);
   EXPECT_NEAR(k.heading[1], -kPi + std::atan(0.1), 1e-6);
   EXPECT_NEAR(k.yaw_rate[1], 2.0 * std::atan(0.1) / kDt, 1e-5);
   // And the mirror image turns right.
-  const auto m =
-      ComputeVelocityKinematics({{-1.0, -0.1}, {-1.0, 0.1}}, kPi, kDt);
+  const auto m = ComputeVelocityKinematics({{-1.0, -0.1}, {-1.0, 0.1}}, kPi, kDt);
   EXPECT_NEAR(m.yaw_rate[1], -2.0 * std::atan(0.1) / kDt, 1e-5);
 }
 
 TEST(VelocityKinematicsTest, NinetyDegreeTurnInOneStepIsFlagged) {
   const auto k = ComputeVelocityKinematics({{1.0, 0.0}, {0.0, 1.0}}, 0.0, kDt);
   EXPECT_NEAR(k.yaw_rate[1], (kPi / 2) / kDt, 1e-5);  // 3.93 rad/s
-  EXPECT_NEAR(k.lateral[1], 1.0, 1e-12);  // sideways against theta^1
+  EXPECT_NEAR(k.lateral[1], 1.0, 1e-12);              // sideways against theta^1
   const KinematicViolationCounts c = CountKinematicViolations(k, {});
   EXPECT_EQ(c.steps, 2);
   EXPECT_EQ(c.yaw_rate, 1);  // 3.93 > 1.2
@@ -74,8 +71,7 @@ TEST(VelocityKinematicsTest, ViolationCountsAndMaxima) {
   // 0.15).
   const double a = 0.1;
   const auto k = ComputeVelocityKinematics(
-      {{1.0, 0.0}, {3.5, 0.0}, {2.0, 0.0}, {2 * std::cos(a), 2 * std::sin(a)}},
-      0.0, kDt);
+      {{1.0, 0.0}, {3.5, 0.0}, {2.0, 0.0}, {2 * std::cos(a), 2 * std::sin(a)}}, 0.0, kDt);
   const KinematicLimits limits;  // v_max 3.0, v_lat_max 0.15, omega_max 1.2
   const KinematicViolationCounts c = CountKinematicViolations(k, limits);
   EXPECT_EQ(c.steps, 4);
@@ -86,9 +82,9 @@ TEST(VelocityKinematicsTest, ViolationCountsAndMaxima) {
   EXPECT_NEAR(c.max_lateral, 2 * std::sin(a), 1e-5);
   EXPECT_NEAR(c.max_yaw_rate, a / kDt, 1e-5);
   // A straight, slow plan is feasible.
-  EXPECT_TRUE(CountKinematicViolations(
-                  ComputeVelocityKinematics({{1, 0}, {1, 0}}, 0.0, kDt), limits)
-                  .feasible());
+  EXPECT_TRUE(
+      CountKinematicViolations(ComputeVelocityKinematics({{1, 0}, {1, 0}}, 0.0, kDt), limits)
+          .feasible());
 }
 
 TEST(VelocityKinematicsTest, EmptySequence) {
@@ -106,15 +102,11 @@ TEST(VelocityKinematicsTest, WrapAngleRange) {
 }
 
 TEST(VelocityKinematicsTest, RejectsBadInput) {
-  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, 0.0, 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, 0.0, -0.4),
-               std::invalid_argument);
+  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, 0.0, -0.4), std::invalid_argument);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}, {nan, 0}}, 0.0, kDt),
-               std::invalid_argument);
-  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, nan, kDt),
-               std::invalid_argument);
+  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}, {nan, 0}}, 0.0, kDt), std::invalid_argument);
+  EXPECT_THROW(ComputeVelocityKinematics({{1, 0}}, nan, kDt), std::invalid_argument);
 }
 
 }  // namespace

@@ -112,7 +112,7 @@ TEST(WindowCache, CorruptionIsDetected) {
   // A payload that passes the checksum but cannot be decoded (a forged header).
   WriteWindowCache(path, key, {});
   const std::string empty_header = ReadBytes(path);
-  ASSERT_GE(empty_header.size(), 160u);  // the fixed header, then the (empty) payload
+  ASSERT_GE(empty_header.size(), 160u);          // the fixed header, then the (empty) payload
   const std::string payload("\x05\0\0\0zz", 6);  // a 5-byte string with only 2 bytes
   const std::string forged = empty_header.substr(0, 88) + std::string("\x06\0\0\0\0\0\0\0", 8) +
                              Sha256Hex(payload) + payload;

@@ -58,7 +58,8 @@ void ExpectBadInput(const RunResult& r, const std::string& file, const std::stri
 TEST(CliTest, GoodScenarioRuns) {
   const std::string dir = TempDir("run");
   const std::string path = Write(dir, "good.json", BaseScenario().dump());
-  const RunResult r = RunCli("--scenario " + path + " --planner social_force --out " + dir + "/out", dir);
+  const RunResult r =
+      RunCli("--scenario " + path + " --planner social_force --out " + dir + "/out", dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("completed"), std::string::npos);
   EXPECT_FALSE(ReadFile(dir + "/out/summary.json").empty());
@@ -131,9 +132,8 @@ TEST(CliTest, PlanFileRunsOpenLoopAndReportsFeasibility) {
   const std::string dir = TempDir("plan");
   const std::string scenario = Write(dir, "scenario.json", BaseScenario().dump());
   const std::string plan = Write(dir, "plan.json", SharpTurnPlan().dump());
-  const RunResult r =
-      RunCli("--scenario " + scenario + " --plan-file " + plan + " --duration 6 --out " + dir + "/o",
-          dir);
+  const RunResult r = RunCli(
+      "--scenario " + scenario + " --plan-file " + plan + " --duration 6 --out " + dir + "/o", dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("INFEASIBLE"), std::string::npos) << r.out;
   const json summary = json::parse(ReadFile(dir + "/o/summary.json"));

@@ -17,9 +17,9 @@ namespace sage::testing {
 
 inline std::string TempDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sage_harness_tests" /
-                                    (std::string(info->test_suite_name()) + "." + info->name() +
-                                     "." + name);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "sage_harness_tests" /
+      (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

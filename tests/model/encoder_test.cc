@@ -101,7 +101,7 @@ TEST(EncoderTest, EntityWithoutEdgeToAnotherReachesItOnlyThroughARobot) {
   EXPECT_GT(Diff(before, after, 1, 0), 1e-4);  // the robot hears it at layer 1 (N2R)
   for (int node = 2; node <= 4; ++node) {
     EXPECT_LT(Diff(before, after, 1, node), kRoundOff) << node;  // no entity-entity edge
-    EXPECT_GT(Diff(before, after, 2, node), 1e-6) << node;  // two hops via the robot
+    EXPECT_GT(Diff(before, after, 2, node), 1e-6) << node;       // two hops via the robot
   }
 }
 
