@@ -15,4 +15,13 @@ torch::Tensor MaskBias(const torch::Tensor& mask);
 // allowed key are all zero. `mask` (bool) broadcasts against logits.
 torch::Tensor MaskedSoftmax(const torch::Tensor& logits, const torch::Tensor& mask);
 
+// Scaled dot-product attention softmax(scale q k^T + key_bias) v with the logits laid out
+// [..., keys, queries] and normalised over the keys (dim -2): LibTorch's CPU softmax over a last
+// dimension of 9-20 keys ran 2-4x slower than over a leading one with the queries contiguous.
+// k [..., Lk, d], q_t [..., d, Lq] (the queries transposed), v [..., Lk, dv]; key_bias (may be
+// undefined) broadcasts against [..., Lk, Lq]. Returns [..., Lq, dv].
+torch::Tensor AttendOverKeyRows(const torch::Tensor& k, const torch::Tensor& q_t,
+                                const torch::Tensor& v, const torch::Tensor& key_bias,
+                                double scale);
+
 }  // namespace sage

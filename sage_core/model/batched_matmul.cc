@@ -27,7 +27,7 @@ GemmOperand Operand(const torch::Tensor& t) {
 bool TakesGemmPath(const torch::Tensor& a, const torch::Tensor& b) {
   if (!a.device().is_cpu() || !b.device().is_cpu()) return false;
   if (a.scalar_type() != torch::kFloat32 || b.scalar_type() != torch::kFloat32) return false;
-  if (a.dim() < 3 || a.dim() != b.dim()) return false;
+  if (a.dim() < 2 || a.dim() != b.dim()) return false;
   const int64_t nd = a.dim();
   return a.sizes().slice(0, nd - 2) == b.sizes().slice(0, nd - 2) && a.size(-1) == b.size(-2);
 }

@@ -6,11 +6,12 @@
 
 namespace sage {
 
-// alpha * a [..., M, K] times b [..., K, N] -> [..., M, N], with identical batch dimensions;
-// equal to alpha * torch::matmul(a, b) up to float rounding, and differentiable. Strided views
-// whose matrices have a unit stride in either of their last two dimensions (a permuted slice of a
-// packed QKV projection, a transpose) are read in place, without a copy. Float32 CPU tensors take
-// the direct GEMM path; anything else (CUDA, other dtypes, broadcasting) goes to torch::matmul.
+// alpha * a [..., M, K] times b [..., K, N] -> [..., M, N], with identical (possibly no) batch
+// dimensions; equal to alpha * torch::matmul(a, b) up to float rounding, and differentiable.
+// Strided views whose matrices have a unit stride in either of their last two dimensions (a
+// permuted slice of a packed QKV projection, a transpose) are read in place, without a copy.
+// Float32 CPU tensors take the direct GEMM path; anything else (CUDA, other dtypes,
+// broadcasting) goes to torch::matmul.
 torch::Tensor BatchedMatmul(const torch::Tensor& a, const torch::Tensor& b, double alpha = 1.0);
 
 }  // namespace sage

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "sage_core/model/attention.h"
-#include "sage_core/model/batched_matmul.h"
 #include "sage_core/model/fast_linear.h"
 #include "sage_core/observation.h"
 
@@ -70,41 +69,34 @@ torch::Tensor DenoiserLayerImpl::forward(const torch::Tensor& x_in,
   const double scale = 1.0 / std::sqrt(static_cast<double>(dh));
   torch::Tensor x = x_in;
 
-  // Every attention forms its logits with the keys as rows, [..., keys, queries], and takes the
-  // softmax over the keys (dim -2): LibTorch's CPU softmax over the last dimension of 9-20 keys
-  // ran 2-4x slower than over a leading dimension with the queries contiguous. The scale rides on
-  // the GEMM's alpha.
+  // The scale rides on the GEMM's alpha inside AttendOverKeyRows.
   {  // Temporal self-attention within each agent's sequence.
     const torch::Tensor qkv = ApplyLinear(*qkv_time_, norm_time_(x)).view({N, A, T, 3, H, dh});
-    const torch::Tensor q = qkv.select(3, 0).permute({0, 1, 3, 4, 2});  // [N,A,H,dh,T]
-    const torch::Tensor k = qkv.select(3, 1).permute({0, 1, 3, 2, 4});  // [N,A,H,T,dh]
+    const torch::Tensor q_t = qkv.select(3, 0).permute({0, 1, 3, 4, 2});  // [N,A,H,dh,T]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 1, 3, 2, 4});    // [N,A,H,T,dh]
     const torch::Tensor v = qkv.select(3, 2).permute({0, 1, 3, 2, 4});
-    const torch::Tensor p = torch::softmax(BatchedMatmul(k, q, scale), -2);  // [N,A,H,Tk,Tq]
-    const torch::Tensor o =
-        BatchedMatmul(p.transpose(-1, -2), v).permute({0, 1, 3, 2, 4}).reshape({N, A, T, d_});
+    const torch::Tensor o = AttendOverKeyRows(k, q_t, v, torch::Tensor(), scale)
+                                .permute({0, 1, 3, 2, 4})
+                                .reshape({N, A, T, d_});
     x = x + ApplyLinear(*out_time_, o);
   }
   {  // Agent-wise attention across agents at the same step; padded agents are no keys.
     const torch::Tensor qkv = ApplyLinear(*qkv_agent_, norm_agent_(x)).view({N, A, T, 3, H, dh});
-    const torch::Tensor q = qkv.select(3, 0).permute({0, 2, 3, 4, 1});  // [N,T,H,dh,A]
-    const torch::Tensor k = qkv.select(3, 1).permute({0, 2, 3, 1, 4});  // [N,T,H,A,dh]
+    const torch::Tensor q_t = qkv.select(3, 0).permute({0, 2, 3, 4, 1});  // [N,T,H,dh,A]
+    const torch::Tensor k = qkv.select(3, 1).permute({0, 2, 3, 1, 4});    // [N,T,H,A,dh]
     const torch::Tensor v = qkv.select(3, 2).permute({0, 2, 3, 1, 4});
-    torch::Tensor logits = BatchedMatmul(k, q, scale);  // [N,T,H,Ak,Aq]
-    if (context.agent_bias.defined()) logits = logits + context.agent_bias;
-    const torch::Tensor p = torch::softmax(logits, -2);
-    const torch::Tensor o =
-        BatchedMatmul(p.transpose(-1, -2), v).permute({0, 3, 1, 2, 4}).reshape({N, A, T, d_});
+    const torch::Tensor o = AttendOverKeyRows(k, q_t, v, context.agent_bias, scale)
+                                .permute({0, 3, 1, 2, 4})
+                                .reshape({N, A, T, d_});
     x = x + ApplyLinear(*out_agent_, o);
   }
-  {  // Cross-attention of every token to the context tokens C_ctx.
-    const torch::Tensor q =
+  {                            // Cross-attention of every token to the context tokens C_ctx.
+    const torch::Tensor q_t =  // [N,H,dh,A*T]
         ApplyLinear(*q_cross_, norm_cross_(x)).view({N, A * T, H, dh}).permute({0, 2, 3, 1});
-    torch::Tensor logits = BatchedMatmul(context_keys, q, scale);  // [N,H,M,A*T]
-    if (context.context_bias.defined()) logits = logits + context.context_bias;
-    const torch::Tensor p = torch::softmax(logits, -2);
-    const torch::Tensor o = BatchedMatmul(p.transpose(-1, -2), context_values)
-                                .permute({0, 2, 1, 3})
-                                .reshape({N, A, T, d_});
+    const torch::Tensor o =
+        AttendOverKeyRows(context_keys, q_t, context_values, context.context_bias, scale)
+            .permute({0, 2, 1, 3})
+            .reshape({N, A, T, d_});
     x = x + ApplyLinear(*out_cross_, o);
   }
   const torch::Tensor hidden = torch::gelu(ApplyLinear(*ffn_in_, norm_ffn_(x)));
