@@ -42,6 +42,9 @@ find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(PNG REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
+# LibTorch's CPU build runs on GNU OpenMP; ATen's inline at::parallel_for only forks in
+# translation units compiled with it.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 include(cmake/BuildInfo.cmake)
 

@@ -29,7 +29,17 @@ sage_core_component(metrics sage_core_guidance)
 # Baseline planners (Constant Velocity, Social Force); the SAGE planner lives with the model.
 sage_core_component(planners sage_core_sim)
 sage_core_component(model sage_core_data sage_core_guidance sage_core_metrics)
-target_link_libraries(sage_core_model PRIVATE DNNL::dnnl)
+target_link_libraries(sage_core_model PRIVATE DNNL::dnnl ${OpenMP_CXX_LIBRARIES})
+# The fused token kernels: OpenMP, so that ATen's inline at::parallel_for splits their rows over
+# the configured threads; floating-point operations may be reordered (sums, dot products) and
+# are assumed not to trap (if-converted clamps), without which they do not vectorise (NaN and
+# infinity keep their meaning); -Wno-psabi: GCC notes that vector arguments would change the
+# calling convention between clones, but the helpers taking them are always inlined. No
+# precompiled header there: its flags would differ.
+separate_arguments(sage_openmp_flags UNIX_COMMAND "${OpenMP_CXX_FLAGS}")
+set_source_files_properties(model/token_kernels.cc PROPERTIES
+  COMPILE_OPTIONS "${sage_openmp_flags};-fno-trapping-math;-fno-signed-zeros;-fassociative-math;-Wno-psabi"
+  SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(sage_core INTERFACE)
 target_link_libraries(sage_core INTERFACE sage_core_base sage_core_data sage_core_sim

@@ -4,6 +4,8 @@
 
 #include "sage_core/model/attention.h"
 #include "sage_core/model/fast_linear.h"
+#include "sage_core/model/sgemm.h"
+#include "sage_core/model/token_kernels.h"
 #include "sage_core/observation.h"
 
 namespace sage {
@@ -64,6 +66,14 @@ torch::Tensor DenoiserLayerImpl::forward(const torch::Tensor& x_in,
                                          const torch::Tensor& context_keys,
                                          const torch::Tensor& context_values,
                                          const DenoiserContext& context) {
+  const auto fusable = [](const torch::Tensor& t) {
+    return !t.defined() || (t.device().is_cpu() && t.scalar_type() == torch::kFloat32);
+  };
+  if (!torch::GradMode::is_enabled() && fusable(x_in) && fusable(qkv_time_->weight) &&
+      fusable(context_keys) && fusable(context_values) && fusable(context.agent_bias) &&
+      fusable(context.context_bias)) {
+    return ForwardFused(x_in, context_keys, context_values, context);
+  }
   const int64_t N = x_in.size(0), A = x_in.size(1), T = x_in.size(2);
   const int64_t H = heads_, dh = head_dim_;
   const double scale = 1.0 / std::sqrt(static_cast<double>(dh));
@@ -101,6 +111,110 @@ torch::Tensor DenoiserLayerImpl::forward(const torch::Tensor& x_in,
   }
   const torch::Tensor hidden = torch::gelu(ApplyLinear(*ffn_in_, norm_ffn_(x)));
   return x + ApplyLinear(*ffn_out_, hidden);
+}
+
+torch::Tensor DenoiserLayerImpl::ForwardFused(const torch::Tensor& x_in,
+                                              const torch::Tensor& context_keys,
+                                              const torch::Tensor& context_values,
+                                              const DenoiserContext& context) {
+  const int64_t N = x_in.size(0), A = x_in.size(1), T = x_in.size(2);
+  const int64_t d = d_, H = heads_, dh = head_dim_, R = N * A * T;
+  const int64_t F = ffn_in_->weight.size(0), M = context_keys.size(2);
+  const auto scale = static_cast<float>(1.0 / std::sqrt(static_cast<double>(dh)));
+  torch::Tensor x = x_in.clone(at::MemoryFormat::Contiguous);  // the residual stream, in place
+  const auto options = x.options();
+  torch::Tensor normed = torch::empty({R, d}, options), attended = torch::empty({R, d}, options);
+  torch::Tensor projected = torch::empty({R, 3 * d}, options),
+                hidden = torch::empty({R, F}, options);
+  float* px = x.data_ptr<float>();
+  float* pn = normed.data_ptr<float>();
+  float* pa = attended.data_ptr<float>();
+  float* pp = projected.data_ptr<float>();
+
+  // Projections are bare GEMMs; their biases are added where the result is next read: the
+  // query and value biases inside the attention, a residual projection's bias by the next
+  // LayerNorm, the last one explicitly.
+  auto norm = [&](torch::nn::LayerNormImpl& ln, const torch::Tensor& pending_bias) {
+    LayerNormRows(px, R, d, pending_bias.defined() ? pending_bias.data_ptr<float>() : nullptr,
+                  ln.weight.data_ptr<float>(), ln.bias.data_ptr<float>(),
+                  static_cast<float>(ln.options.eps()), pn);
+  };
+  // out [R, n] = in [R, k] W^T, or out += in W^T when `residual`.
+  auto project = [&](torch::nn::LinearImpl& layer, const float* in, float* out, bool residual) {
+    const torch::Tensor w = layer.weight.contiguous();  // [n, k], row-major
+    const int64_t n = w.size(0), k = w.size(1);
+    Sgemm(R, n, k, 1.0f, {in, false, k}, {w.data_ptr<float>(), true, k}, residual ? 1.0f : 0.0f,
+          out, n);
+  };
+  auto bias_of = [](torch::nn::LinearImpl& layer) {
+    return layer.bias.defined() ? layer.bias.contiguous() : torch::Tensor();
+  };
+  auto ptr = [](const torch::Tensor& t, int64_t offset) {
+    return t.defined() ? t.data_ptr<float>() + offset : nullptr;
+  };
+  const torch::Tensor agent_bias =
+      context.agent_bias.defined() ? context.agent_bias.contiguous() : torch::Tensor();
+  const torch::Tensor context_bias =
+      context.context_bias.defined() ? context.context_bias.contiguous() : torch::Tensor();
+  const torch::Tensor keys = context_keys.contiguous(), values = context_values.contiguous();
+  const torch::Tensor qkv_time_bias = bias_of(*qkv_time_), qkv_agent_bias = bias_of(*qkv_agent_);
+  const torch::Tensor q_cross_bias = bias_of(*q_cross_);
+
+  // Token (n, a, t) is row (n * A + a) * T + t; head h of a row is channels [h dh, (h + 1) dh).
+  const int64_t row3 = 3 * d;
+  SmallAttention time;  // per (n, a, head) over the T steps
+  time.outer1 = N, time.outer2 = A, time.heads = H, time.queries = T, time.keys = T;
+  time.head_dim = dh, time.scale = scale;
+  time.q = pp, time.k = pp + d, time.v = pp + 2 * d, time.out = pa;
+  time.q_layout = time.k_layout = time.v_layout = {A * T * row3, T * row3, dh, row3};
+  time.q_bias = ptr(qkv_time_bias, 0), time.v_bias = ptr(qkv_time_bias, 2 * d);
+  time.out_layout = {A * T * d, T * d, dh, d};
+
+  SmallAttention agents = time;  // per (n, t, head) over the A agents
+  agents.outer2 = T, agents.queries = A, agents.keys = A;
+  agents.q_layout = agents.k_layout = agents.v_layout = {A * T * row3, row3, dh, T * row3};
+  agents.q_bias = ptr(qkv_agent_bias, 0), agents.v_bias = ptr(qkv_agent_bias, 2 * d);
+  agents.key_bias = ptr(agent_bias, 0);
+  agents.out_layout = {A * T * d, d, dh, T * d};
+
+  SmallAttention cross = time;  // per (n, head): every token to the M context tokens
+  cross.outer2 = 1, cross.queries = A * T, cross.keys = M;
+  cross.q_layout = {A * T * d, 0, dh, d};  // the query projection, rows of width d
+  cross.k = keys.data_ptr<float>(), cross.v = values.data_ptr<float>();
+  cross.k_layout = cross.v_layout = {H * M * dh, 0, M * dh, dh};
+  cross.q_bias = ptr(q_cross_bias, 0), cross.v_bias = nullptr;  // K/V carry their biases
+  cross.key_bias = ptr(context_bias, 0);
+  cross.out_layout = {A * T * d, 0, dh, d};
+
+  norm(*norm_time_, torch::Tensor());
+  project(*qkv_time_, pn, pp, false);
+  AttendSmall(time);
+  project(*out_time_, pa, px, true);
+
+  norm(*norm_agent_, bias_of(*out_time_));
+  project(*qkv_agent_, pn, pp, false);
+  AttendSmall(agents);
+  project(*out_agent_, pa, px, true);
+
+  norm(*norm_cross_, bias_of(*out_agent_));
+  project(*q_cross_, pn, pp, false);
+  AttendSmall(cross);
+  project(*out_cross_, pa, px, true);
+
+  norm(*norm_ffn_, bias_of(*out_cross_));
+  float* ph = hidden.data_ptr<float>();
+  project(*ffn_in_, pn, ph, false);
+  const torch::Tensor ffn_in_bias = bias_of(*ffn_in_);
+  if (ffn_in_bias.defined()) {
+    AddBiasGeluRows(ph, R, F, ffn_in_bias.data_ptr<float>());
+  } else {
+    hidden = torch::gelu(hidden);
+    ph = hidden.data_ptr<float>();
+  }
+  project(*ffn_out_, ph, px, true);
+  const torch::Tensor ffn_out_bias = bias_of(*ffn_out_);
+  if (ffn_out_bias.defined()) AddBiasRows(px, R, d, ffn_out_bias.data_ptr<float>());
+  return x;
 }
 
 DenoiserImpl::DenoiserImpl(const DenoiserConfig& config, int64_t context_dim) : config_(config) {

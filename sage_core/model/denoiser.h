@@ -32,13 +32,19 @@ struct DenoiserContext {
 class DenoiserLayerImpl : public torch::nn::Module {
  public:
   DenoiserLayerImpl(const DenoiserConfig& config, int64_t context_dim);
-  // x: [N, A, T, d].
+  // x: [N, A, T, d]. Without gradients (sampling), float32 on the CPU, the layer runs as fused
+  // kernels (token_kernels.h, oneDNN's GEMM into per-call buffers), equal to the autograd path
+  // up to float rounding; training and CUDA take the LibTorch path.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& context_keys,
                         const torch::Tensor& context_values, const DenoiserContext& context);
   // Cross-attention keys and values of the context tokens [N, M, context_dim].
   std::pair<torch::Tensor, torch::Tensor> ContextKeysValues(const torch::Tensor& tokens);
 
  private:
+  // The inference path of forward.
+  torch::Tensor ForwardFused(const torch::Tensor& x, const torch::Tensor& context_keys,
+                             const torch::Tensor& context_values, const DenoiserContext& context);
+
   int64_t d_, heads_, head_dim_;
   torch::nn::LayerNorm norm_time_{nullptr}, norm_agent_{nullptr}, norm_cross_{nullptr},
       norm_ffn_{nullptr};
