@@ -220,6 +220,12 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
       spec.checkpoints[item.key()] = item.value();
     }
   }
+  // The command line's checkpoints replace the table's, here as in every cell, so that the
+  // outputs' provenance names the files that were used.
+  for (const auto& [key, file] : overrides.checkpoints) spec.checkpoints[key] = file;
+  if (!overrides.every_checkpoint.empty()) {
+    for (auto& [key, file] : spec.checkpoints) file = overrides.every_checkpoint;
+  }
   if (root.contains("plot")) {
     spec.plot = root["plot"];
     f.Accept("plot");

@@ -235,6 +235,12 @@ TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
   EXPECT_EQ(spec.rows[0].parts[0]["planner"]["checkpoint"], "x.ckpt");
   EXPECT_EQ(spec.rows[0].parts[0]["subset"], 3);
   EXPECT_EQ(TableCells(spec).size(), 1u);
+  // A --checkpoint override reaches the cells and the provenance's list alike.
+  TableOverrides replaced;
+  replaced.checkpoints["sdd"] = "y.ckpt";
+  const TableSpec overridden = ParseTableSpec(good, "t.json", replaced);
+  EXPECT_EQ(overridden.rows[0].parts[0]["planner"]["checkpoint"], "y.ckpt");
+  EXPECT_EQ(overridden.checkpoints.at("sdd"), "y.ckpt");
 
   auto expect_error = [&](nlohmann::json j, const std::string& fragment) {
     try {
