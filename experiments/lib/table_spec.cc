@@ -97,12 +97,11 @@ json ResolvePlanner(json planner, const json& data, const TableSpec& spec,
   std::string key = planner.value("checkpoint", std::string("auto"));
   if (key == "auto") key = AutoCheckpointKey(data);
   std::string file;
+  // spec.checkpoints already holds the command line's replacements (ParseTableSpec).
   if (!overrides.every_checkpoint.empty()) {
     file = overrides.every_checkpoint;
-  } else if (const auto it = overrides.checkpoints.find(key); it != overrides.checkpoints.end()) {
+  } else if (const auto it = spec.checkpoints.find(key); it != spec.checkpoints.end()) {
     file = it->second;
-  } else if (const auto it2 = spec.checkpoints.find(key); it2 != spec.checkpoints.end()) {
-    file = it2->second;
   } else {
     throw TableError(what + ": " + path + ".checkpoint: no checkpoint for '" + key +
                      "' in \"checkpoints\"");

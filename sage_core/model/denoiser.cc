@@ -146,9 +146,8 @@ torch::Tensor DenoiserLayerImpl::ForwardFused(const torch::Tensor& x_in,
     Sgemm(R, n, k, 1.0f, {in, false, k}, {w.data_ptr<float>(), true, k}, residual ? 1.0f : 0.0f,
           out, n);
   };
-  auto bias_of = [](torch::nn::LinearImpl& layer) {
-    return layer.bias.defined() ? layer.bias.contiguous() : torch::Tensor();
-  };
+  // Every projection of the layer is constructed with a bias.
+  auto bias_of = [](torch::nn::LinearImpl& layer) { return layer.bias.contiguous(); };
   auto ptr = [](const torch::Tensor& t, int64_t offset) {
     return t.defined() ? t.data_ptr<float>() + offset : nullptr;
   };
@@ -204,16 +203,9 @@ torch::Tensor DenoiserLayerImpl::ForwardFused(const torch::Tensor& x_in,
   norm(*norm_ffn_, bias_of(*out_cross_));
   float* ph = hidden.data_ptr<float>();
   project(*ffn_in_, pn, ph, false);
-  const torch::Tensor ffn_in_bias = bias_of(*ffn_in_);
-  if (ffn_in_bias.defined()) {
-    AddBiasGeluRows(ph, R, F, ffn_in_bias.data_ptr<float>());
-  } else {
-    hidden = torch::gelu(hidden);
-    ph = hidden.data_ptr<float>();
-  }
+  AddBiasGeluRows(ph, R, F, bias_of(*ffn_in_).data_ptr<float>());
   project(*ffn_out_, ph, px, true);
-  const torch::Tensor ffn_out_bias = bias_of(*ffn_out_);
-  if (ffn_out_bias.defined()) AddBiasRows(px, R, d, ffn_out_bias.data_ptr<float>());
+  AddBiasRows(px, R, d, bias_of(*ffn_out_).data_ptr<float>());
   return x;
 }
 
