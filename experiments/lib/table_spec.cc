@@ -69,12 +69,17 @@ json ResolveData(const json& data, const std::string& what, const std::string& p
 }
 
 // The checkpoint key a SAGE row uses when it names none: the model of the part's dataset.
+// ETH/UCY roles are pseudo-labels, so windows built with another strategy than the default
+// speed_threshold need a model trained on that strategy (the paper's task-conditioned
+// checkpoints): eth_ucy/<scene>/<strategy>.
 std::string AutoCheckpointKey(const json& data) {
   if (data["source"] == "sim") return "sim/" + data["episode_set"].get<std::string>();
   const std::string dataset = data["dataset"];
   if (dataset.rfind("sdd/", 0) == 0) return "sdd";
   const size_t second = dataset.find('/', 8);
-  return dataset.substr(0, second);  // eth_ucy/<scene>
+  const std::string scene_key = dataset.substr(0, second);  // eth_ucy/<scene>
+  const std::string roles = data["pseudo_roles"];
+  return roles == "speed_threshold" ? scene_key : scene_key + "/" + roles;
 }
 
 json ResolvePlanner(json planner, const json& data, const TableSpec& spec,

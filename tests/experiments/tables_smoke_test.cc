@@ -242,6 +242,17 @@ TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
   EXPECT_EQ(overridden.rows[0].parts[0]["planner"]["checkpoint"], "y.ckpt");
   EXPECT_EQ(overridden.checkpoints.at("sdd"), "y.ckpt");
 
+  // ETH/UCY windows built with another pseudo-role strategy take that strategy's model.
+  nlohmann::json eth = good;
+  eth["checkpoints"] = {{"eth_ucy/hotel", "st.ckpt"}, {"eth_ucy/hotel/all_pha", "pha.ckpt"}};
+  eth["rows"][0]["parts"] = {{{"source", "dataset"}, {"dataset", "eth_ucy/hotel/test"}},
+                             {{"source", "dataset"},
+                              {"dataset", "eth_ucy/hotel/test"},
+                              {"pseudo_roles", "all_pha"}}};
+  const TableSpec by_roles = ParseTableSpec(eth, "t.json");
+  EXPECT_EQ(by_roles.rows[0].parts[0]["planner"]["checkpoint"], "st.ckpt");
+  EXPECT_EQ(by_roles.rows[0].parts[1]["planner"]["checkpoint"], "pha.ckpt");
+
   auto expect_error = [&](nlohmann::json j, const std::string& fragment) {
     try {
       ParseTableSpec(j, "t.json");
@@ -262,6 +273,9 @@ TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
   j = good;
   j["checkpoints"] = nlohmann::json::object();
   expect_error(j, "no checkpoint for 'sdd'");
+  j = eth;
+  j["checkpoints"].erase("eth_ucy/hotel/all_pha");
+  expect_error(j, "no checkpoint for 'eth_ucy/hotel/all_pha'");
   j = good;
   j["rows"][0]["parts"][0]["dataset"] = "kitti/test";
   expect_error(j, "dataset");
