@@ -245,10 +245,9 @@ TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
   // ETH/UCY windows built with another pseudo-role strategy take that strategy's model.
   nlohmann::json eth = good;
   eth["checkpoints"] = {{"eth_ucy/hotel", "st.ckpt"}, {"eth_ucy/hotel/all_pha", "pha.ckpt"}};
-  eth["rows"][0]["parts"] = {{{"source", "dataset"}, {"dataset", "eth_ucy/hotel/test"}},
-                             {{"source", "dataset"},
-                              {"dataset", "eth_ucy/hotel/test"},
-                              {"pseudo_roles", "all_pha"}}};
+  eth["rows"][0]["parts"] = {
+      {{"source", "dataset"}, {"dataset", "eth_ucy/hotel/test"}},
+      {{"source", "dataset"}, {"dataset", "eth_ucy/hotel/test"}, {"pseudo_roles", "all_pha"}}};
   const TableSpec by_roles = ParseTableSpec(eth, "t.json");
   EXPECT_EQ(by_roles.rows[0].parts[0]["planner"]["checkpoint"], "st.ckpt");
   EXPECT_EQ(by_roles.rows[0].parts[1]["planner"]["checkpoint"], "pha.ckpt");
