@@ -1,12 +1,18 @@
 cmake_minimum_required(VERSION 3.22)
 project(sage_harness VERSION 0.1.0 LANGUAGES C CXX)
 
-# SAGE reference implementation and its MuJoCo harness. Module targets and the direction of
-# their dependencies:
-#   sage_controllers  (Eigen)                      tracking control of differential-drive robots
-#   sage_mjcf         (Eigen, tinyxml2, json)      scenarios, layouts, MJCF scene builder
-#   sage_core         (LibTorch, sage_mjcf)        the model, diffusion, guidance, metrics, planners
-#   sage_harness      (MuJoCo, EGL, all above)     the closed loop, monitors, logs, recording
+# SAGE reference implementation and its MuJoCo harness. Each folder is a layer and may include
+# only the layers below it (scripts/check_layers.sh, run by ctest, fails otherwise):
+#   common/       sage_common       atomic files, strict JSON, InputError, SplitMix64, SHA-256
+#   world/        sage_world        roles, profiles, layouts, scenarios, robot model   (Eigen)
+#   controllers/  sage_controllers  tracking control of differential-drive robots      (world)
+#   mjcf/         sage_mjcf         the MJCF scene builder                             (world, tinyxml2)
+#   sage_core/    sage_core_api, _data, _sim: Torch-free (world, common); _runtime, _guidance,
+#                 _metrics, _model, _planners: LibTorch. Never MuJoCo.
+#   harness/      sage_harness      the MuJoCo closed loop, logs, recording (controllers, mjcf and
+#                                   the Torch-free sage_core only: no Torch)
+#   tools/        general programs (sage_run, sage_plan, sage_train, ...)         (everything)
+#   experiments/  the paper's tables and the embodied suite, configs, benchmarks  (everything)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -48,10 +54,13 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 include(cmake/BuildInfo.cmake)
 
+add_subdirectory(common)
+add_subdirectory(world)
 add_subdirectory(controllers)
 add_subdirectory(mjcf)
 add_subdirectory(sage_core)
 add_subdirectory(harness)
+add_subdirectory(tools)
 add_subdirectory(experiments)
 
 if(SAGE_BUILD_TESTS)

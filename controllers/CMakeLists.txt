@@ -1,4 +1,5 @@
-# Tracking control of differential-drive robots: plain C++ and Eigen, neither MuJoCo nor Torch.
+# Tracking control of differential-drive robots: plain C++, Eigen and the world's vocabulary,
+# neither MuJoCo nor Torch.
 add_library(sage_controllers
   diff_drive.cc
   diff_drive_tracker.cc
@@ -6,4 +7,4 @@ add_library(sage_controllers
   velocity_kinematics.cc
 )
 target_include_directories(sage_controllers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sage_controllers PUBLIC Eigen3::Eigen)
+target_link_libraries(sage_controllers PUBLIC sage_world Eigen3::Eigen)

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "world/heading.h"
+
 namespace sage {
 
 struct KinematicLimits {
@@ -20,8 +22,6 @@ struct VelocityKinematics {
   std::vector<double> lateral;   // v_lat^t = -v_x sin(theta^{t-1}) + v_y cos(theta^{t-1})
   std::vector<double> yaw_rate;  // omega^1 = 0, omega^t = wrap(theta^t - theta^{t-1}) / dt
 };
-
-inline constexpr double kHeadingEpsilon = 1e-6;
 
 // Throws std::invalid_argument (one line naming the argument) if dt <= 0 or an
 // input is not finite. T = velocities.size() may be any length, including zero.

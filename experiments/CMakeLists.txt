@@ -1,7 +1,7 @@
-# Command-line programs: every experiments/<name>_main.cc becomes the program `sage_<name>`
-# (run an episode or a plan file, generate data, train, plan, the tables, the embodied runs).
-# Google Benchmark programs: experiments/bench/<name>_bench.cc becomes `sage_<name>_bench`.
-# Code shared by the programs (planner factory, command-line helpers, table runners).
+# The paper's experiments: every experiments/<name>_main.cc becomes the program `sage_<name>`
+# (the open-loop tables, the embodied suite); their configs are in configs/. Google Benchmark
+# programs: experiments/bench/<name>_bench.cc becomes `sage_<name>_bench`.
+# Code shared by the programs (table cells and reports, the embodied suite, sharding).
 file(GLOB experiments_lib_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cc)
 add_library(sage_experiments ${experiments_lib_sources})
 target_include_directories(sage_experiments PUBLIC ${PROJECT_SOURCE_DIR})
@@ -14,13 +14,8 @@ foreach(source ${program_sources})
   string(REGEX REPLACE "_main$" "" name ${stem})
   add_executable(sage_${name} ${source})
   target_compile_definitions(sage_${name} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(name STREQUAL "build_scene")
-    # Scenario JSON to MJCF: the scene builder alone, without Torch or the harness.
-    target_link_libraries(sage_${name} PRIVATE sage_mjcf CLI11::CLI11)
-  else()
-    target_link_libraries(sage_${name} PRIVATE sage_experiments CLI11::CLI11)
-    target_precompile_headers(sage_${name} REUSE_FROM sage_torch_pch)
-  endif()
+  target_link_libraries(sage_${name} PRIVATE sage_experiments CLI11::CLI11)
+  target_precompile_headers(sage_${name} REUSE_FROM sage_torch_pch)
 endforeach()
 
 if(SAGE_BUILD_BENCHMARKS)

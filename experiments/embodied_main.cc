@@ -5,15 +5,15 @@
 #include <filesystem>
 #include <string>
 
+#include "common/hash.h"
 #include "experiments/lib/embodied_aggregate.h"
 #include "experiments/lib/embodied_suite.h"
 #include "experiments/lib/shard_runner.h"
 #include "harness/mujoco_handles.h"
-#include "mjcf/scenario.h"
 #include "sage_core/data/data_error.h"
-#include "sage_core/hash.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/runtime.h"
+#include "world/scenario.h"
 
 namespace {
 
@@ -74,7 +74,6 @@ int main(int argc, char** argv) {
       context.checkpoint = checkpoint;
       context.data_root = data_root;
       context.episodes_dir = out_dir + "/episodes";
-      context.threads = threads;
       const sage::ShardRunReport report = sage::RunShard(
           cells, shard, {out_dir, progress, "embodied " + config.name},
           [&](const sage::TableCell& cell) { return sage::RunEmbodiedCell(cell, context); });
@@ -97,13 +96,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const sage::EmbodiedConfigError& e) {
     return Error(e.what(), kBadInput);
-  } catch (const sage::ModelError& e) {
-    return Error(e.what(), kBadInput);
-  } catch (const sage::ScenarioError& e) {
-    return Error(e.what(), kBadInput);
-  } catch (const sage::DataError& e) {
-    return Error(e.what(), kBadInput);
-  } catch (const sage::HarnessError& e) {
+  } catch (const sage::InputError& e) {
     return Error(e.what(), kBadInput);
   } catch (const std::invalid_argument& e) {
     return Error(e.what(), kBadInput);

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "common/git_revision.h"
 #include "experiments/lib/shard_runner.h"
 #include "experiments/lib/table_cell.h"
 #include "experiments/lib/table_report.h"

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "mjcf/atomic_file.h"
-#include "sage_core/runtime.h"
+#include "common/atomic_file.h"
+#include "common/git_revision.h"
+#include "common/number_format.h"
+#include "harness/robot_metrics_json.h"
 
 namespace sage {
 namespace {
@@ -18,74 +20,7 @@ std::string PathIn(const std::string& dir, const char* name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
-// Appends a number in a compact, deterministic form (6 significant digits).
-void Append(std::string& out, double value) {
-  char buffer[32];
-  const int n = std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  out.append(buffer, n);
-}
-
 ordered_json ToJson(const Eigen::Vector2d& v) { return ordered_json::array({v.x(), v.y()}); }
-
-ordered_json ToJson(const KinematicViolationCounts& c) {
-  return {{"steps", c.steps},
-          {"speed", c.speed},
-          {"lateral", c.lateral},
-          {"yaw_rate", c.yaw_rate},
-          {"max_speed", c.max_speed},
-          {"max_lateral", c.max_lateral},
-          {"max_yaw_rate", c.max_yaw_rate},
-          {"feasible", c.feasible()}};
-}
-
-ordered_json ToJson(const RobotMetrics& m) {
-  return {
-      {"success", m.success()},
-      {"reached", m.reached},
-      {"time_to_goal", m.time_to_goal},
-      {"final_goal_distance", m.final_goal_distance},
-      {"path_length", m.path_length},
-      {"shortest_path", m.shortest_path},
-      {"spl", m.spl},
-      {"mean_speed", m.mean_speed},
-      {"max_speed", m.max_speed},
-      {"mean_acceleration", m.mean_acceleration},
-      {"max_acceleration", m.max_acceleration},
-      {"rms_jerk", m.rms_jerk},
-      {"stalled_time", m.stalled_time},
-      {"speed_violation_rate", m.speed_violation_rate},
-      {"lateral_violation_rate", m.lateral_violation_rate},
-      {"yaw_rate_violation_rate", m.yaw_rate_violation_rate},
-      {"max_lateral_slip", m.max_lateral_slip},
-      {"max_yaw_rate", m.max_yaw_rate},
-      {"margin_breach_rate", m.margin_breach_rate},
-      {"svr", m.svr},
-      {"pir", m.pir},
-      {"interaction_pair_ticks", m.interaction_pair_ticks},
-      {"zone_share",
-       {{"intimate", m.zone_share[0]}, {"personal", m.zone_share[1]}, {"social", m.zone_share[2]}}},
-      {"min_entity_distance", m.min_entity_distance},
-      {"min_entity_clearance", m.min_entity_clearance},
-      {"min_robot_distance", m.min_robot_distance},
-      {"min_wall_clearance", m.min_wall_clearance},
-      {"contacts",
-       {{"entity", m.contacts_entity},
-        {"entity_PHA", m.contacts_entity_by_role[0]},
-        {"entity_HNAA", m.contacts_entity_by_role[1]},
-        {"entity_SSAA", m.contacts_entity_by_role[2]},
-        {"robot", m.contacts_robot},
-        {"wall", m.contacts_wall}}},
-      {"tracking_error",
-       {{"mean", m.mean_tracking_error},
-        {"max", m.max_tracking_error},
-        {"samples", m.tracking_samples}}},
-      {"plan_violation_rate",
-       {{"steps", m.planned_steps},
-        {"speed", m.plan_speed_violation_rate},
-        {"lateral", m.plan_lateral_violation_rate},
-        {"yaw_rate", m.plan_yaw_rate_violation_rate}}},
-  };
-}
 
 ordered_json ConfigJson(const EpisodeConfig& c, double duration) {
   ordered_json provenance = ordered_json::object();
@@ -147,7 +82,7 @@ void EpisodeLog::WriteTick(const TickSnapshot& tick) {
   std::string& s = line_;
   s.clear();
   s += "{\"t\":";
-  Append(s, tick.time);
+  AppendNumber(s, tick.time);
   s += ",\"r\":[";
   for (size_t j = 0; j < tick.robots.size(); ++j) {
     const RobotTickState& r = tick.robots[j];
@@ -169,18 +104,18 @@ void EpisodeLog::WriteTick(const TickSnapshot& tick) {
                              r.command.error.cross,
                              r.goal_distance};
     for (double v : values) {
-      Append(s, v);
+      AppendNumber(s, v);
       s += ',';
     }
     s += r.reached ? '1' : '0';
     s += ']';
     std::string& row = csv_line_;
     row.clear();
-    Append(row, tick.time);
+    AppendNumber(row, tick.time);
     row += ',' + std::to_string(j);
     for (double v : values) {
       row += ',';
-      Append(row, v);
+      AppendNumber(row, v);
     }
     row += r.reached ? ",1" : ",0";
     robots_csv_.Write(row);
@@ -192,11 +127,11 @@ void EpisodeLog::WriteTick(const TickSnapshot& tick) {
     for (size_t k = 0; k < entities.size(); ++k) {
       if (k) s += ',';
       s += '[';
-      Append(s, entities[k].position.x());
+      AppendNumber(s, entities[k].position.x());
       s += ',';
-      Append(s, entities[k].position.y());
+      AppendNumber(s, entities[k].position.y());
       s += ',';
-      Append(s, entities[k].heading);
+      AppendNumber(s, entities[k].heading);
       s += ']';
     }
     s += ']';
@@ -244,7 +179,7 @@ void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& con
   ordered_json robots = ordered_json::array();
   int successes = 0, reached = 0;
   for (const RobotMetrics& m : result.robots) {
-    robots.push_back(ToJson(m));
+    robots.push_back(RobotMetricsJson(m));
     successes += m.success();
     reached += m.reached;
   }
@@ -303,8 +238,8 @@ void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& con
                            {"position", ToJson(s.executed_position)}}},
                          {"position_error", s.position_error}});
       }
-      checks.push_back({{"planned_violations", ToJson(c.planned)},
-                        {"executed_violations", ToJson(c.executed)},
+      checks.push_back({{"planned_violations", KinematicViolationsJson(c.planned)},
+                        {"executed_violations", KinematicViolationsJson(c.executed)},
                         {"steps", steps}});
     }
     summary["plan_check"] = checks;

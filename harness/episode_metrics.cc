@@ -3,22 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "world/interaction_radius.h"
+#include "world/social_ellipse.h"
+
 namespace sage {
-namespace {
-
-constexpr double kSensingRange = 10.0;
-
-}  // namespace
-
-double InteractionRadius(Role role, double entity_radius, double entity_speed) {
-  const RoleTraits& pha = TraitsOf(Role::kPha);
-  if (role == Role::kPha) return 3.6;
-  const double pha_radius = CircumscribedRadius(pha.length, pha.width);
-  const double r = 3.6 + std::max(0.0, entity_radius - pha_radius) +
-                   1.0 * std::max(0.0, entity_speed - pha.nominal_speed);
-  return std::min(r, kSensingRange);
-}
-
 EpisodeMetrics::EpisodeMetrics(const SafetyProfile& profile, const Layout& layout,
                                double robot_radius, double tick_dt,
                                const std::vector<Eigen::Vector2d>& starts,
@@ -79,14 +67,10 @@ void EpisodeMetrics::Tick(const TickSnapshot& tick) {
       m.min_entity_distance = std::min(m.min_entity_distance, dist);
       m.min_entity_clearance = std::min(m.min_entity_clearance, dist - robot_radius_ - e.radius);
       breach |= dist < SafetyMargin(profile_, robot_radius_, e.radius);
-      if (dist > InteractionRadius(e.role, e.radius, e.velocity.norm())) continue;
+      if (dist > InteractionRadius({}, e.role, e.radius, e.velocity.norm())) continue;
       ++m.interaction_pair_ticks;
       a.pir_ticks += dist < profile_.personal_radius;
-      const RoleTraits& traits = TraitsOf(e.role);
-      const double lon = c * d.x() + s * d.y();
-      const double lat = -s * d.x() + c * d.y();
-      a.svr_ticks += lon >= 0 && traits.sigma_lon > 0 &&
-                     std::pow(lon / traits.sigma_lon, 2) + std::pow(lat / traits.sigma_lat, 2) < 1;
+      a.svr_ticks += InsideSocialEllipse(TraitsOf(e.role), ToHeadingFrame(d.x(), d.y(), c, s));
     }
     for (size_t i = 0; i < tick.robots.size(); ++i) {
       if (i == j) continue;

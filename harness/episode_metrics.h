@@ -8,9 +8,9 @@
 #include "controllers/velocity_kinematics.h"
 #include "harness/tick_snapshot.h"
 #include "harness/violation_monitor.h"
-#include "mjcf/layout.h"
-#include "mjcf/safety_profile.h"
 #include "sage_core/plan.h"
+#include "world/layout.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 
@@ -20,10 +20,6 @@ inline constexpr double kPersonalZone = 1.2;
 inline constexpr double kSocialZone = 3.6;
 // Below this speed a robot that has not reached its goal counts as stalled (m/s).
 inline constexpr double kStallSpeed = 0.05;
-
-// Radius within which a robot-entity pair interacts (SPEC section 4's pair radius): 3.6 m for a
-// pedestrian, larger for bigger and faster entities, capped by a 10 m sensing range.
-double InteractionRadius(Role role, double entity_radius, double entity_speed);
 
 struct RobotMetrics {
   // Progress.

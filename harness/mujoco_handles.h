@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/input_error.h"
+
 namespace sage {
 
 struct MjModelDeleter {
@@ -19,9 +21,9 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
-class HarnessError : public std::runtime_error {
+class HarnessError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // Compiles an MJCF file; throws HarnessError "<path>: <MuJoCo's message>" on failure.

@@ -7,8 +7,8 @@
 
 #include "controllers/pose2.h"
 #include "harness/entity_driver.h"
-#include "mjcf/scenario.h"
 #include "sage_core/observation.h"
+#include "world/scenario.h"
 
 namespace sage {
 

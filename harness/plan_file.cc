@@ -5,71 +5,51 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/json_document.h"
+#include "common/json_reader.h"
 #include "harness/mujoco_handles.h"
-#include "mjcf/json_document.h"
 
 namespace sage {
 namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void Fail(const std::string& source, const std::string& field,
-                       const std::string& what) {
-  throw HarnessError(source + ": " + field + ": " + what);
-}
-
-double Number(const json& j, const std::string& source, const std::string& field) {
-  if (!j.is_number()) Fail(source, field, "expected a number, got " + std::string(j.type_name()));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) Fail(source, field, "not a finite number");
-  return v;
+PlanFile ReadPlanFile(const json& root, const std::string& source) {
+  const JsonReader r(source);
+  r.ExpectObject(root, "");
+  r.CheckKeys(root, "", {"schema", "dt", "robots", "comment"});
+  PlanFile plan;
+  if (const json* dt = JsonReader::Optional(root, "dt")) {
+    plan.dt = r.Number(*dt, "dt");
+    if (std::abs(plan.dt - kStepDt) > 1e-9) {
+      r.Fail("dt", "plans are sampled at " + std::to_string(kStepDt) + " s");
+    }
+  }
+  const json& robots = r.Array(r.Required(root, "", "robots"), "robots");
+  if (robots.empty()) r.Fail("robots", "must list at least one robot");
+  for (size_t j = 0; j < robots.size(); ++j) {
+    const std::string field = JsonElement("robots", j);
+    r.ExpectObject(robots[j], field);
+    const std::string velocities = JsonChild(field, "velocities");
+    const json& v = r.Array(r.Required(robots[j], field, "velocities"), velocities);
+    if (v.size() != static_cast<size_t>(kPredSteps)) {
+      r.Fail(velocities, "expected an array of " + std::to_string(kPredSteps) + " [vx, vy] pairs");
+    }
+    VelocitySequence sequence;
+    for (int t = 0; t < kPredSteps; ++t) {
+      const std::array<double, 2> p = r.Pair(v[t], JsonElement(velocities, t));
+      sequence[t] = {p[0], p[1]};
+    }
+    plan.robots.push_back(sequence);
+  }
+  return plan;
 }
 
 }  // namespace
 
 PlanFile ParsePlanFile(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = ParseJsonDocument(text, source);
-  } catch (const JsonDocumentError& e) {
-    throw HarnessError(e.what());
-  }
-  if (!root.is_object()) Fail(source, "(root)", "expected an object");
-  for (const auto& [key, value] : root.items()) {
-    if (key != "schema" && key != "dt" && key != "robots" && key != "comment") {
-      Fail(source, key, "unknown field");
-    }
-  }
-  PlanFile plan;
-  if (root.contains("dt")) {
-    plan.dt = Number(root["dt"], source, "dt");
-    if (std::abs(plan.dt - kStepDt) > 1e-9) {
-      Fail(source, "dt", "plans are sampled at " + std::to_string(kStepDt) + " s");
-    }
-  }
-  if (!root.contains("robots")) Fail(source, "robots", "missing required field");
-  const json& robots = root["robots"];
-  if (!robots.is_array() || robots.empty()) Fail(source, "robots", "expected a non-empty array");
-  for (size_t j = 0; j < robots.size(); ++j) {
-    const std::string field = "robots[" + std::to_string(j) + "]";
-    const json& r = robots[j];
-    if (!r.is_object() || !r.contains("velocities")) {
-      Fail(source, field + ".velocities", "missing required field");
-    }
-    const json& v = r["velocities"];
-    if (!v.is_array() || v.size() != static_cast<size_t>(kPredSteps)) {
-      Fail(source, field + ".velocities",
-           "expected an array of " + std::to_string(kPredSteps) + " [vx, vy] pairs");
-    }
-    VelocitySequence sequence;
-    for (int t = 0; t < kPredSteps; ++t) {
-      const std::string step = field + ".velocities[" + std::to_string(t) + "]";
-      if (!v[t].is_array() || v[t].size() != 2) Fail(source, step, "expected [vx, vy]");
-      sequence[t] = {Number(v[t][0], source, step + "[0]"), Number(v[t][1], source, step + "[1]")};
-    }
-    plan.robots.push_back(sequence);
-  }
-  return plan;
+  return ReadAs<HarnessError>(
+      [&] { return ReadPlanFile(ParseJsonDocument(text, source), source); });
 }
 
 PlanFile LoadPlanFile(const std::string& path) {

@@ -113,7 +113,7 @@ OverlayFrame RecordingHook::BuildOverlay(const EpisodeFrame& frame) {
   return o;
 }
 
-void RecordingHook::OnTick(const mjModel& model, mjData& data, const EpisodeFrame& frame) {
+void RecordingHook::OnTick(const mjModel& model, const mjData& data, const EpisodeFrame& frame) {
   const TickSnapshot& tick = *frame.tick;
   if (tick.time + 1e-9 >= next_trail_time_) {
     for (size_t j = 0; j < tick.robots.size(); ++j) {

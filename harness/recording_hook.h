@@ -16,7 +16,7 @@ class RecordingHook : public EpisodeHook {
   explicit RecordingHook(const RecorderOptions& options);
 
   void OnStart(const mjModel& model, const Scenario& scenario, const Layout& layout) override;
-  void OnTick(const mjModel& model, mjData& data, const EpisodeFrame& frame) override;
+  void OnTick(const mjModel& model, const mjData& data, const EpisodeFrame& frame) override;
   void OnFinish(const EpisodeResult& result) override;
 
   const RecordingStats& stats() const { return stats_; }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "harness/mujoco_handles.h"
+#include "mjcf/scene_names.h"
 
 namespace sage {
 namespace {
@@ -30,24 +31,26 @@ SceneIndex IndexScene(const mjModel& m, int num_robots, int num_entities) {
   SceneIndex index;
   index.geoms.assign(m.ngeom, GeomClass{});
   for (int i = 0; i < num_robots; ++i) {
-    const std::string name = "robot" + std::to_string(i);
+    constexpr WheelSide kLeft = WheelSide::kLeft, kRight = WheelSide::kRight;
     RobotIds ids;
-    ids.body = RequireId(m, mjOBJ_BODY, name, "robot body");
-    const int root = RequireId(m, mjOBJ_JOINT, name + "_root", "robot freejoint");
-    if (m.jnt_type[root] != mjJNT_FREE) throw HarnessError("model: " + name + "_root is not free");
+    ids.body = RequireId(m, mjOBJ_BODY, RobotBodyName(i), "robot body");
+    const std::string root_name = RobotRootJointName(i);
+    const int root = RequireId(m, mjOBJ_JOINT, root_name, "robot freejoint");
+    if (m.jnt_type[root] != mjJNT_FREE) throw HarnessError("model: " + root_name + " is not free");
     ids.qpos = m.jnt_qposadr[root];
     ids.qvel = m.jnt_dofadr[root];
-    ids.left_actuator = RequireId(m, mjOBJ_ACTUATOR, name + "_left_motor", "actuator");
-    ids.right_actuator = RequireId(m, mjOBJ_ACTUATOR, name + "_right_motor", "actuator");
-    const int left_joint = RequireId(m, mjOBJ_JOINT, name + "_left_wheel_joint", "wheel joint");
-    const int right_joint = RequireId(m, mjOBJ_JOINT, name + "_right_wheel_joint", "wheel joint");
+    ids.left_actuator = RequireId(m, mjOBJ_ACTUATOR, RobotMotorName(i, kLeft), "actuator");
+    ids.right_actuator = RequireId(m, mjOBJ_ACTUATOR, RobotMotorName(i, kRight), "actuator");
+    const int left_joint = RequireId(m, mjOBJ_JOINT, RobotWheelJointName(i, kLeft), "wheel joint");
+    const int right_joint =
+        RequireId(m, mjOBJ_JOINT, RobotWheelJointName(i, kRight), "wheel joint");
     ids.left_wheel_qvel = m.jnt_dofadr[left_joint];
     ids.right_wheel_qvel = m.jnt_dofadr[right_joint];
 
     // The controller's wheel radius and track width are the simulated geometry itself.
-    const int left_geom = RequireId(m, mjOBJ_GEOM, name + "_left_wheel_geom", "wheel geom");
-    const int left_body = RequireId(m, mjOBJ_BODY, name + "_left_wheel", "wheel body");
-    const int right_body = RequireId(m, mjOBJ_BODY, name + "_right_wheel", "wheel body");
+    const int left_geom = RequireId(m, mjOBJ_GEOM, RobotWheelGeomName(i, kLeft), "wheel geom");
+    const int left_body = RequireId(m, mjOBJ_BODY, RobotWheelBodyName(i, kLeft), "wheel body");
+    const int right_body = RequireId(m, mjOBJ_BODY, RobotWheelBodyName(i, kRight), "wheel body");
     ids.drive.wheel_radius = m.geom_size[3 * left_geom];
     const mjtNum* pl = m.body_pos + 3 * left_body;
     const mjtNum* pr = m.body_pos + 3 * right_body;
@@ -59,7 +62,7 @@ SceneIndex IndexScene(const mjModel& m, int num_robots, int num_entities) {
     index.robots.push_back(ids);
   }
   for (int k = 0; k < num_entities; ++k) {
-    const std::string name = "entity" + std::to_string(k);
+    const std::string name = EntityBodyName(k);
     const int body = RequireId(m, mjOBJ_BODY, name, "entity body");
     if (m.body_mocapid[body] < 0) throw HarnessError("model: " + name + " is not a mocap body");
     index.entity_mocap.push_back(m.body_mocapid[body]);
@@ -69,10 +72,10 @@ SceneIndex IndexScene(const mjModel& m, int num_robots, int num_entities) {
     const char* geom_name = mj_id2name(&m, mjOBJ_GEOM, g);
     if (geom_name == nullptr) continue;
     const std::string n(geom_name);
-    if (n == "floor") {
+    if (n == kFloorGeomName) {
       index.geoms[g] = {GeomOwner::kFloor, 0};
-    } else if (n.rfind("wall", 0) == 0) {
-      index.geoms[g] = {GeomOwner::kWall, std::atoi(n.c_str() + 4)};
+    } else if (n.rfind(kWallGeomPrefix, 0) == 0) {
+      index.geoms[g] = {GeomOwner::kWall, std::atoi(n.c_str() + sizeof(kWallGeomPrefix) - 1)};
     }
   }
   return index;

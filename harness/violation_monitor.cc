@@ -5,6 +5,8 @@
 #include <tuple>
 #include <utility>
 
+#include "world/social_ellipse.h"
+
 namespace sage {
 namespace {
 
@@ -85,15 +87,10 @@ void ViolationMonitor::Tick(const TickSnapshot& tick) {
         Report(ViolationKind::kPersonalSpace, j, GeomOwner::kEntity, ki, e.role,
                profile_.personal_radius - dist, e.position);
       }
-      const RoleTraits& traits = TraitsOf(e.role);
-      const double lon = c * d.x() + s * d.y();
-      const double lat = -s * d.x() + c * d.y();
-      if (lon >= 0 && traits.sigma_lon > 0) {
-        const double q = std::pow(lon / traits.sigma_lon, 2) + std::pow(lat / traits.sigma_lat, 2);
-        if (q < 1.0) {
-          Report(ViolationKind::kSocialIntrusion, j, GeomOwner::kEntity, ki, e.role, 1.0 - q,
-                 e.position);
-        }
+      const double q = SocialEllipseLevel(TraitsOf(e.role), ToHeadingFrame(d.x(), d.y(), c, s));
+      if (q < 1.0) {
+        Report(ViolationKind::kSocialIntrusion, j, GeomOwner::kEntity, ki, e.role, 1.0 - q,
+               e.position);
       }
     }
     for (int i = j + 1; i < n; ++i) {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "harness/tick_snapshot.h"
-#include "mjcf/safety_profile.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 

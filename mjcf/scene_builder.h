@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "mjcf/roles.h"
-#include "mjcf/scenario.h"
+#include "world/roles.h"
+#include "world/scenario.h"
 
 namespace sage {
 

@@ -36,8 +36,9 @@ inline std::string RobotChaseCameraName(int i) { return RobotBodyName(i) + "_cha
 inline std::string EntityBodyName(int k) { return "entity" + std::to_string(k); }
 inline std::string EntityGeomName(int k) { return EntityBodyName(k) + "_geom"; }
 
-// Obstacle n (index into Layout::obstacles, the arena boundary first).
-inline std::string WallGeomName(int n) { return "wall" + std::to_string(n); }
+// Obstacle n (index into Layout::obstacles, the arena boundary first): "wall<n>".
+inline constexpr char kWallGeomPrefix[] = "wall";
+inline std::string WallGeomName(int n) { return kWallGeomPrefix + std::to_string(n); }
 
 inline constexpr char kFloorGeomName[] = "floor";
 inline constexpr char kOverviewCameraName[] = "overview";

@@ -7,9 +7,9 @@
 #include <array>
 #include <vector>
 
-#include "mjcf/layout.h"
-#include "mjcf/roles.h"
-#include "mjcf/safety_profile.h"
+#include "world/layout.h"
+#include "world/roles.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 

@@ -6,8 +6,6 @@
 #include <sstream>
 #include <thread>
 
-#include "sage_build_info.h"
-
 // OpenBLAS exports these; weak so that the program still links and runs with another BLAS.
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 extern "C" int openblas_get_num_threads(void) __attribute__((weak));
@@ -42,7 +40,5 @@ RuntimeReport ConfigureRuntime(int threads) {
   report.cuda_available = torch::cuda::is_available();
   return report;
 }
-
-const char* GitRevision() { return SAGE_GIT_REVISION; }
 
 }  // namespace sage

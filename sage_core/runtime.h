@@ -19,7 +19,4 @@ struct RuntimeReport {
 // batch was seen to double a batched forward pass).
 RuntimeReport ConfigureRuntime(int threads);
 
-// The git revision this binary was built from ("unknown" outside a git checkout).
-const char* GitRevision();
-
 }  // namespace sage

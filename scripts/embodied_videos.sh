@@ -17,7 +17,7 @@ if [[ ! -f "$checkpoint" && -z "${1:-}" && -f runs/train_sim_cpu/model.ckpt ]]; 
   checkpoint=runs/train_sim_cpu/model.ckpt
 fi
 build="${2:-build}"
-run="$build/experiments/sage_run"
+run="$build/tools/sage_run"
 [[ -f "$checkpoint" ]] || { echo "embodied_videos.sh: $checkpoint: no such checkpoint" >&2; exit 2; }
 [[ -x "$run" ]] || { echo "embodied_videos.sh: $run: not built (cmake --build $build --target sage_run)" >&2; exit 2; }
 
@@ -30,7 +30,7 @@ mkdir -p "$out_root" docs/embodied
 
 cases=(bottleneck_yielding multi_robot_crossing vehicle_clearance dense_merging sdd_replay)
 for name in "${cases[@]}"; do
-  scenario="mjcf/scenarios/cases/$name.json"
+  scenario="scenarios/cases/$name.json"
   out="$out_root/$name"
   entities=scenario
   [[ "$name" == sdd_replay ]] && entities=replay

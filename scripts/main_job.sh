@@ -6,8 +6,8 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh build
 out="${SAGE_MAIN_OUT:-runs/main}"
-build/experiments/sage_run \
-  --scenario mjcf/scenarios/crossing.json \
+build/tools/sage_run \
+  --scenario scenarios/crossing.json \
   --planner sage --checkpoint checkpoints/sage_sim_cpu.ckpt \
   --out "$out" \
   --record --progress --threads 1  # one thread: planning is small tensors, and a second thread

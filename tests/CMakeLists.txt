@@ -9,8 +9,7 @@ function(sage_add_test_suite suite)
   target_link_libraries(${suite}_tests PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${suite}_tests PRIVATE
     SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SAGE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(TARGET sage_torch_pch AND NOT suite STREQUAL "controllers" AND NOT suite STREQUAL "mjcf" AND
-     NOT suite STREQUAL "recording")
+  if(suite IN_LIST sage_torch_test_suites)
     target_precompile_headers(${suite}_tests REUSE_FROM sage_torch_pch)
   endif()
   gtest_discover_tests(${suite}_tests
@@ -19,12 +18,25 @@ function(sage_add_test_suite suite)
     PROPERTIES TIMEOUT 600 LABELS ${suite})
 endfunction()
 
+# The suites that use LibTorch share its precompiled header; the others build without Torch.
+set(sage_torch_test_suites sim guidance model planners harness experiments)
+
+sage_add_test_suite(common sage_common)
+sage_add_test_suite(world sage_world)
 sage_add_test_suite(controllers sage_controllers)
 sage_add_test_suite(mjcf sage_mjcf mujoco::mujoco)
 sage_add_test_suite(data sage_core_data)
 sage_add_test_suite(sim sage_core_sim sage_core_planners sage_controllers)
+sage_add_test_suite(planners sage_core_planners sage_controllers)
 sage_add_test_suite(guidance sage_core_guidance sage_core_metrics)
 sage_add_test_suite(model sage_core_model)
 sage_add_test_suite(harness sage_harness sage_core_planners PNG::PNG)
 sage_add_test_suite(recording sage_harness_recording sage_mjcf)
 sage_add_test_suite(experiments sage_experiments)
+
+# The layers of the source tree: no header or source of a lower layer includes a higher one
+# (scripts/check_layers.sh), and the check itself rejects a planted violation.
+add_test(NAME LayerDependencies COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh
+         ${PROJECT_SOURCE_DIR})
+add_test(NAME LayerDependencies.RejectsAnUpwardInclude
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh --self-test)

@@ -11,9 +11,9 @@
 #include <iostream>
 
 #include "sage_core/model/checkpoint.h"
-#include "sage_core/model/sage_planner.h"
 #include "sage_core/model/sampler.h"
 #include "sage_core/model/synthetic_windows.h"
+#include "sage_core/planners/sage_planner.h"
 #include "sage_core/runtime.h"
 
 namespace sage {

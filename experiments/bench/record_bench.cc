@@ -20,8 +20,8 @@
 #include <utility>
 
 #include "harness/recording/episode_recorder.h"
-#include "mjcf/scenario.h"
 #include "mjcf/scene_builder.h"
+#include "world/scenario.h"
 
 namespace sage {
 namespace {
@@ -39,7 +39,7 @@ struct DataDeleter {
 // The crossing scenario's scene and an overlay of the size an episode draws.
 struct BenchScene {
   BenchScene() {
-    scenario = LoadScenario(std::string(SAGE_SOURCE_DIR) + "/mjcf/scenarios/crossing.json");
+    scenario = LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/crossing.json");
     const std::filesystem::path dir =
         std::filesystem::temp_directory_path() / ("sage_record_bench_" + std::to_string(getpid()));
     std::filesystem::create_directories(dir);

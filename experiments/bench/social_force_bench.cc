@@ -5,9 +5,9 @@
 #include <random>
 #include <vector>
 
-#include "mjcf/layout.h"
 #include "sage_core/sim/episode_generator.h"
 #include "sage_core/sim/social_force.h"
+#include "world/layout.h"
 
 namespace sage {
 namespace {

@@ -8,7 +8,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "mjcf/atomic_file.h"
+#include "common/atomic_file.h"
+#include "experiments/lib/embodied_suite.h"
 
 namespace sage {
 namespace {
@@ -118,13 +119,10 @@ std::vector<EmbodiedGroupRow> AggregateEmbodied(const std::vector<Json>& results
   for (const Json& r : results) {
     const std::string key = r.value("key", std::string("?"));
     try {
-      const Json& c = r.at("config");
-      Key k{c.at("planner").get<std::string>(), "all", 0};
-      if (grouping == EmbodiedGrouping::kPlannerRobots)
-        std::get<2>(k) = c.at("n_robots").get<int>();
-      if (grouping == EmbodiedGrouping::kPlannerSceneSet) {
-        std::get<1>(k) = c.at("scene_set").get<std::string>();
-      }
+      const EmbodiedCell c = EmbodiedCellFromJson(r.at("config"), "config");
+      Key k{c.planner, "all", 0};
+      if (grouping == EmbodiedGrouping::kPlannerRobots) std::get<2>(k) = c.n_robots;
+      if (grouping == EmbodiedGrouping::kPlannerSceneSet) std::get<1>(k) = c.scene_set;
       const std::string status = r.at("status");
       if (status != "failed" && status != "completed") throw std::runtime_error("bad status");
       if (status == "completed" && !r.at("episode").is_object()) {

@@ -4,123 +4,23 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 
-#include "experiments/lib/sdd_replay_scenario.h"
-#include "experiments/lib/tracking_error_hook.h"
+#include "common/json_document.h"
+#include "common/json_reader.h"
+#include "harness/robot_metrics_json.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
 #include "sage_core/sim/episode_generator.h"
+#include "sage_core/sim/sdd_replay_scenario.h"
 
 namespace sage {
 namespace {
 
 using Json = nlohmann::json;
-
-[[noreturn]] void Fail(const std::string& source, const std::string& field,
-                       const std::string& what) {
-  throw EmbodiedConfigError(source + ": " + field + ": " + what);
-}
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  void CheckKeys(const Json& object, const std::string& path,
-                 const std::set<std::string>& allowed) const {
-    if (!object.is_object())
-      Fail(source_, path.empty() ? "(top level)" : path, "expected an object");
-    for (const auto& item : object.items()) {
-      if (!allowed.count(item.key())) Fail(source_, Join(path, item.key()), "unknown field");
-    }
-  }
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-  double Number(const Json& object, const std::string& path, const std::string& key,
-                double fallback, double min, double max) const {
-    if (!object.contains(key)) return fallback;
-    const Json& v = object.at(key);
-    if (!v.is_number()) Fail(source_, Join(path, key), "expected a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x) || x < min || x > max) {
-      std::ostringstream s;
-      s << x << " is outside [" << min << ", " << max << "]";
-      Fail(source_, Join(path, key), s.str());
-    }
-    return x;
-  }
-  int Integer(const Json& object, const std::string& path, const std::string& key, int fallback,
-              int min, int max) const {
-    if (!object.contains(key)) return fallback;
-    const Json& v = object.at(key);
-    if (!v.is_number_integer()) Fail(source_, Join(path, key), "expected an integer");
-    const long long x = v.get<long long>();
-    if (x < min || x > max) {
-      Fail(source_, Join(path, key),
-           std::to_string(x) + " is outside [" + std::to_string(min) + ", " + std::to_string(max) +
-               "]");
-    }
-    return static_cast<int>(x);
-  }
-  std::string String(const Json& object, const std::string& path, const std::string& key) const {
-    if (!object.contains(key)) Fail(source_, Join(path, key), "missing");
-    const Json& v = object.at(key);
-    if (!v.is_string() || v.get<std::string>().empty()) {
-      Fail(source_, Join(path, key), "expected a non-empty string");
-    }
-    return v.get<std::string>();
-  }
-  std::vector<std::string> Strings(const Json& object, const std::string& path,
-                                   const std::string& key,
-                                   const std::vector<std::string>& allowed) const {
-    const std::string field = Join(path, key);
-    if (!object.contains(key)) Fail(source_, field, "missing");
-    const Json& v = object.at(key);
-    if (!v.is_array() || v.empty()) Fail(source_, field, "expected a non-empty array of strings");
-    std::vector<std::string> out;
-    for (size_t i = 0; i < v.size(); ++i) {
-      const std::string element = field + "[" + std::to_string(i) + "]";
-      if (!v[i].is_string()) Fail(source_, element, "expected a string");
-      const std::string s = v[i].get<std::string>();
-      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(source_, element, "unknown '" + s + "' (expected one of " + list + ")");
-      }
-      if (std::find(out.begin(), out.end(), s) != out.end()) Fail(source_, element, "duplicate");
-      out.push_back(s);
-    }
-    return out;
-  }
-  std::vector<int> Integers(const Json& object, const std::string& key, int min, int max) const {
-    if (!object.contains(key)) Fail(source_, key, "missing");
-    const Json& v = object.at(key);
-    if (!v.is_array() || v.empty()) Fail(source_, key, "expected a non-empty array of integers");
-    std::vector<int> out;
-    for (size_t i = 0; i < v.size(); ++i) {
-      const std::string element = key + "[" + std::to_string(i) + "]";
-      if (!v[i].is_number_integer()) Fail(source_, element, "expected an integer");
-      const long long x = v[i].get<long long>();
-      if (x < min || x > max) {
-        Fail(source_, element,
-             std::to_string(x) + " is outside [" + std::to_string(min) + ", " +
-                 std::to_string(max) + "]");
-      }
-      if (std::find(out.begin(), out.end(), static_cast<int>(x)) != out.end()) {
-        Fail(source_, element, "duplicate");
-      }
-      out.push_back(static_cast<int>(x));
-    }
-    return out;
-  }
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
 
 const std::vector<std::string>& SceneSetNames() {
   static const std::vector<std::string> kNames = {"controlled", "socialgym", "sdd"};
@@ -139,50 +39,19 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / v.size();
 }
 
+// The harness's robot metrics (robot_metrics_json.h) with every sentinel or non-finite number,
+// and the time to goal of a robot that did not arrive, as null.
 Json RobotJson(const RobotMetrics& m) {
-  Json j;
-  j["reached"] = m.reached;
-  j["success"] = m.success();
-  j["time_to_goal"] = m.reached ? Json(m.time_to_goal) : Json(nullptr);
-  j["final_goal_distance"] = m.final_goal_distance;
-  j["path_length"] = m.path_length;
-  j["shortest_path"] = m.shortest_path;
-  j["spl"] = m.spl;
-  j["mean_speed"] = m.mean_speed;
-  j["max_speed"] = m.max_speed;
-  j["mean_acceleration"] = m.mean_acceleration;
-  j["max_acceleration"] = m.max_acceleration;
-  j["rms_jerk"] = m.rms_jerk;
-  j["stalled_time"] = m.stalled_time;
-  j["speed_violation_rate"] = m.speed_violation_rate;
-  j["lateral_violation_rate"] = m.lateral_violation_rate;
-  j["yaw_rate_violation_rate"] = m.yaw_rate_violation_rate;
-  j["max_lateral_slip"] = m.max_lateral_slip;
-  j["max_yaw_rate"] = m.max_yaw_rate;
-  j["margin_breach_rate"] = m.margin_breach_rate;
-  j["svr"] = m.svr;
-  j["pir"] = m.pir;
-  j["interaction_pair_ticks"] = m.interaction_pair_ticks;
-  j["zone_intimate"] = m.zone_share[0];
-  j["zone_personal"] = m.zone_share[1];
-  j["zone_social"] = m.zone_share[2];
-  j["min_entity_distance"] = FiniteOrNull(m.min_entity_distance);
-  j["min_entity_clearance"] = FiniteOrNull(m.min_entity_clearance);
-  j["min_robot_distance"] = FiniteOrNull(m.min_robot_distance);
-  j["min_wall_clearance"] = FiniteOrNull(m.min_wall_clearance);
-  j["contacts_entity"] = m.contacts_entity;
-  for (Role role : {Role::kPha, Role::kHnaa, Role::kSsaa}) {
-    j["contacts_" + std::string(TraitsOf(role).name)] = m.contacts_entity_by_role[RoleId(role)];
-  }
-  j["contacts_robot"] = m.contacts_robot;
-  j["contacts_wall"] = m.contacts_wall;
-  j["mean_tracking_error"] = m.mean_tracking_error;
-  j["max_tracking_error"] = m.max_tracking_error;
-  j["tracking_samples"] = m.tracking_samples;
-  j["planned_steps"] = m.planned_steps;
-  j["plan_speed_violation_rate"] = m.plan_speed_violation_rate;
-  j["plan_lateral_violation_rate"] = m.plan_lateral_violation_rate;
-  j["plan_yaw_rate_violation_rate"] = m.plan_yaw_rate_violation_rate;
+  Json j = Json::parse(RobotMetricsJson(m).dump());
+  std::function<void(Json&)> nulls = [&](Json& x) {
+    if (x.is_number_float()) {
+      x = FiniteOrNull(x.get<double>());
+    } else if (x.is_structured()) {
+      for (Json& child : x) nulls(child);
+    }
+  };
+  nulls(j);
+  if (!m.reached) j["time_to_goal"] = nullptr;
   return j;
 }
 
@@ -251,67 +120,82 @@ std::string CellKey(const std::string& planner, const std::string& set, int n_ro
 const std::vector<std::string>& EmbodiedPlannerNames() {
   static const std::vector<std::string> kNames = [] {
     std::vector<std::string> names = PlannerNames();
-    names.push_back("sage_open_loop");
+    names.push_back(kSageOpenLoop);
     return names;
   }();
   return kNames;
 }
 
+EmbodiedPlannerEntry ResolveEmbodiedPlanner(const std::string& name) {
+  if (name == kSageOpenLoop) return {"sage", true};
+  return {name, false};
+}
+
 bool IsSagePlanner(const std::string& name) { return name.rfind("sage", 0) == 0; }
 
-EmbodiedSuiteConfig ParseEmbodiedSuiteConfig(const std::string& json_text,
-                                             const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(json_text);
-  } catch (const Json::exception& e) {  // parse errors and number overflow (1e999)
-    std::string what = e.what();
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    Fail(source, "(top level)", "not valid JSON: " + what);
-  }
-  const Reader r(source);
-  r.CheckKeys(root, "",
-              {"schema", "name", "description", "planners", "scene_sets", "robots", "seeds",
-               "duration", "entities", "generator_seed", "deadline", "sdd", "sage"});
-  if (r.String(root, "", "schema") != "sage-embodied/1") {
-    Fail(source, "schema", "expected \"sage-embodied/1\"");
+namespace {
+
+std::vector<int> ToInts(const std::vector<int64_t>& values) {
+  return std::vector<int>(values.begin(), values.end());
+}
+
+EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
+  JsonFields f(root, source, "");
+  const JsonReader& r = f.reader();
+  std::string schema;
+  f.String("schema", schema, true);
+  if (schema != "sage-embodied/1") {
+    f.Fail("schema", "unsupported schema '" + schema + "' (expected 'sage-embodied/1')");
   }
   EmbodiedSuiteConfig c;
-  c.name = r.String(root, "", "name");
-  c.planners = r.Strings(root, "", "planners", EmbodiedPlannerNames());
-  c.scene_sets = r.Strings(root, "", "scene_sets", SceneSetNames());
-  c.robots = r.Integers(root, "robots", 1, 64);
-  c.seeds = r.Integers(root, "seeds", 0, 1 << 30);
-  c.duration = r.Number(root, "", "duration", c.duration, 0.4, 600.0);
-  c.entities = r.Integer(root, "", "entities", c.entities, 0, 200);
-  c.generator_seed = r.Integer(root, "", "generator_seed", 0, 0, 1 << 30);
-  c.deadline = r.Number(root, "", "deadline", c.deadline, 1e-3, 60.0);
-  if (root.contains("sage")) {
-    const Json& s = root.at("sage");
-    r.CheckKeys(s, "sage", {"samples", "stride", "lambda"});
-    c.samples = r.Integer(s, "sage", "samples", c.samples, 1, 256);
-    c.stride = r.Integer(s, "sage", "stride", c.stride, 1, 1000);
-    c.lambda = r.Number(s, "sage", "lambda", c.lambda, 0.0, 100.0);
+  f.String("name", c.name, true);
+  if (c.name.empty()) f.Fail("name", "must not be empty");
+  f.Accept("description");
+  c.planners = r.StringSet(f.Array("planners", true), "planners", EmbodiedPlannerNames());
+  c.scene_sets = r.StringSet(f.Array("scene_sets", true), "scene_sets", SceneSetNames());
+  c.robots = ToInts(r.IntegerSet(f.Array("robots", true), "robots", 1, 64));
+  c.seeds = ToInts(r.IntegerSet(f.Array("seeds", true), "seeds", 0, 1 << 30));
+  f.Double("duration", c.duration, 0.4, 600.0);
+  f.Int("entities", c.entities, 0, 200);
+  int64_t generator_seed = 0;
+  f.Int64("generator_seed", generator_seed, 0, 1 << 30);
+  c.generator_seed = static_cast<uint64_t>(generator_seed);
+  f.Double("deadline", c.deadline, 1e-3, 60.0);
+  if (const Json& sage = f.Object("sage"); !sage.is_null()) {
+    JsonFields s(sage, source, "sage");
+    s.Int("samples", c.samples, 1, 256);
+    s.Int("stride", c.stride, 1, 1000);
+    s.Double("lambda", c.lambda, 0.0, 100.0);
+    s.RejectUnknown();
   }
   const bool wants_sdd =
       std::find(c.scene_sets.begin(), c.scene_sets.end(), "sdd") != c.scene_sets.end();
-  if (root.contains("sdd")) {
-    const Json& s = root.at("sdd");
-    r.CheckKeys(s, "sdd", {"files", "duration", "max_entities"});
-    c.sdd_files = r.Strings(s, "sdd", "files", {});
-    c.sdd_duration = r.Number(s, "sdd", "duration", c.sdd_duration, 0.4, 600.0);
-    c.sdd_max_entities = r.Integer(s, "sdd", "max_entities", c.sdd_max_entities, 0, 200);
+  if (const Json& sdd = f.Object("sdd"); !sdd.is_null()) {
+    JsonFields s(sdd, source, "sdd");
+    c.sdd_files = r.StringSet(s.Array("files", true), "sdd.files", {});
+    s.Double("duration", c.sdd_duration, 0.4, 600.0);
+    s.Int("max_entities", c.sdd_max_entities, 0, 200);
+    s.RejectUnknown();
     for (size_t i = 0; i < c.sdd_files.size(); ++i) {
-      const std::string& f = c.sdd_files[i];
-      if (f.rfind("sdd/from_raw/", 0) != 0 || f.find("..") != std::string::npos) {
-        Fail(source, "sdd.files[" + std::to_string(i) + "]",
-             "expected a path under sdd/from_raw/ (the exact 2.5 fps protocol)");
+      const std::string& file = c.sdd_files[i];
+      if (file.rfind("sdd/from_raw/", 0) != 0 || file.find("..") != std::string::npos) {
+        r.Fail(JsonElement("sdd.files", i),
+               "expected a path under sdd/from_raw/ (the exact 2.5 fps protocol)");
       }
     }
   } else if (wants_sdd) {
-    Fail(source, "sdd", "missing (scene_sets has \"sdd\")");
+    f.Fail("sdd", "missing (scene_sets has \"sdd\")");
   }
+  f.RejectUnknown();
   return c;
+}
+
+}  // namespace
+
+EmbodiedSuiteConfig ParseEmbodiedSuiteConfig(const std::string& json_text,
+                                             const std::string& source) {
+  return ReadAs<EmbodiedConfigError>(
+      [&] { return ReadSuite(ParseJsonDocument(json_text, source), source); });
 }
 
 EmbodiedSuiteConfig LoadEmbodiedSuiteConfig(const std::string& path) {
@@ -333,28 +217,28 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
     for (const std::string& set : config.scene_sets) {
       for (int n : config.robots) {
         for (int seed : config.seeds) {
-          Json j;
-          j["planner"] = planner;
-          j["scene_set"] = set;
-          j["n_robots"] = n;
-          j["seed"] = seed;
-          j["deadline"] = config.deadline;
+          EmbodiedCell cell;
+          cell.planner = planner;
+          cell.scene_set = set;
+          cell.n_robots = n;
+          cell.seed = seed;
+          cell.deadline = config.deadline;
           if (set == "sdd") {
-            j["duration"] = config.sdd_duration;
-            j["sdd_file"] = config.sdd_files[seed % config.sdd_files.size()];
-            j["max_entities"] = config.sdd_max_entities;
+            cell.duration = config.sdd_duration;
+            cell.sdd_file = config.sdd_files[seed % config.sdd_files.size()];
+            cell.max_entities = config.sdd_max_entities;
           } else {
-            j["duration"] = config.duration;
-            j["entities"] = config.entities;
-            j["generator_seed"] = config.generator_seed;
+            cell.duration = config.duration;
+            cell.entities = config.entities;
+            cell.generator_seed = config.generator_seed;
           }
           if (IsSagePlanner(planner)) {
-            j["samples"] = config.samples;
-            j["stride"] = config.stride;
-            j["lambda"] = config.lambda;
-            j["checkpoint_sha256"] = checkpoint_sha256;
+            cell.samples = config.samples;
+            cell.stride = config.stride;
+            cell.lambda = config.lambda;
+            cell.checkpoint_sha256 = checkpoint_sha256;
           }
-          cells.push_back({CellKey(planner, set, n, seed), j});
+          cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
         }
       }
     }
@@ -362,31 +246,79 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
   return cells;
 }
 
-Scenario EmbodiedCellScenario(const Json& cell, const std::string& data_root) {
-  const std::string set = cell.at("scene_set");
-  const int n_robots = cell.at("n_robots");
-  const int seed = cell.at("seed");
-  const double duration = cell.at("duration");
-  if (set == "sdd") {
-    const std::string file = cell.at("sdd_file");
-    const std::string path = data_root + "/" + file;
+Json EmbodiedCellJson(const EmbodiedCell& cell) {
+  Json j;
+  j["planner"] = cell.planner;
+  j["scene_set"] = cell.scene_set;
+  j["n_robots"] = cell.n_robots;
+  j["seed"] = cell.seed;
+  j["deadline"] = cell.deadline;
+  j["duration"] = cell.duration;
+  if (cell.scene_set == "sdd") {
+    j["sdd_file"] = cell.sdd_file;
+    j["max_entities"] = cell.max_entities;
+  } else {
+    j["entities"] = cell.entities;
+    j["generator_seed"] = cell.generator_seed;
+  }
+  if (IsSagePlanner(cell.planner)) {
+    j["samples"] = cell.samples;
+    j["stride"] = cell.stride;
+    j["lambda"] = cell.lambda;
+    j["checkpoint_sha256"] = cell.checkpoint_sha256;
+  }
+  return j;
+}
+
+EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
+  return ReadAs<EmbodiedConfigError>([&] {
+    JsonFields f(json, source, "");
+    EmbodiedCell cell;
+    f.String("planner", cell.planner, true);
+    f.String("scene_set", cell.scene_set, true);
+    f.Int("n_robots", cell.n_robots, 1, 64, true);
+    f.Int("seed", cell.seed, 0, 1 << 30, true);
+    f.Double("deadline", cell.deadline, 1e-3, 60.0, true);
+    f.Double("duration", cell.duration, 0.4, 600.0, true);
+    const bool sdd = cell.scene_set == "sdd";
+    if (sdd) {
+      f.String("sdd_file", cell.sdd_file, true);
+      f.Int("max_entities", cell.max_entities, 0, 200, true);
+    } else {
+      f.Int("entities", cell.entities, 0, 200, true);
+      f.UInt64("generator_seed", cell.generator_seed, true);
+    }
+    if (IsSagePlanner(cell.planner)) {
+      f.Int("samples", cell.samples, 1, 256, true);
+      f.Int("stride", cell.stride, 1, 1000, true);
+      f.Double("lambda", cell.lambda, 0.0, 100.0, true);
+      f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
+    }
+    f.RejectUnknown();
+    return cell;
+  });
+}
+
+Scenario EmbodiedCellScenario(const EmbodiedCell& cell, const std::string& data_root) {
+  if (cell.scene_set == "sdd") {
+    const std::string path = data_root + "/" + cell.sdd_file;
     const SddBoxSizes boxes = SddBoxSizes::Load(data_root + "/sdd/from_raw/track_box_sizes.csv");
-    const Recording recording = LoadSddRecording(path, file, SddProtocol::kRaw, boxes);
+    const Recording recording = LoadSddRecording(path, cell.sdd_file, SddProtocol::kRaw, boxes);
     SddReplayOptions options;
-    options.num_robots = n_robots;
-    options.seed = static_cast<uint64_t>(seed);
-    options.duration = duration;
-    options.max_entities = cell.at("max_entities");
+    options.num_robots = cell.n_robots;
+    options.seed = static_cast<uint64_t>(cell.seed);
+    options.duration = cell.duration;
+    options.max_entities = cell.max_entities;
     return SddReplayScenario(recording, options);
   }
   EpisodeGeneratorConfig generator;
-  generator.set = set == "controlled" ? EpisodeSet::kControlled : EpisodeSet::kSocialGym;
+  generator.set = cell.scene_set == "controlled" ? EpisodeSet::kControlled : EpisodeSet::kSocialGym;
   generator.split = EpisodeSplit::kTest;
-  generator.seed = cell.at("generator_seed").get<uint64_t>();
-  generator.min_robots = generator.max_robots = n_robots;
-  generator.entities = cell.at("entities");
-  Scenario scenario = EpisodeGenerator(generator).Generate(static_cast<uint64_t>(seed));
-  scenario.duration = duration;
+  generator.seed = cell.generator_seed;
+  generator.min_robots = generator.max_robots = cell.n_robots;
+  generator.entities = cell.entities;
+  Scenario scenario = EpisodeGenerator(generator).Generate(static_cast<uint64_t>(cell.seed));
+  scenario.duration = cell.duration;
   return scenario;
 }
 
@@ -414,16 +346,14 @@ Json EpisodeResultJson(const EpisodeResult& r, const Scenario& scenario) {
 }
 
 Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
-  const Json& c = cell.config;
-  const std::string planner_name = c.at("planner");
-  PlannerChoice choice;
-  choice.name = planner_name == "sage_open_loop" ? "sage" : planner_name;
-  choice.checkpoint = context.checkpoint;
-  choice.threads = context.threads;
-  if (IsSagePlanner(planner_name)) {
-    choice.samples = c.at("samples");
-    choice.stride = c.at("stride");
-    choice.lambda = c.at("lambda");
+  const EmbodiedCell c = EmbodiedCellFromJson(cell.config, "cell " + cell.key);
+  const EmbodiedPlannerEntry entry = ResolveEmbodiedPlanner(c.planner);
+  PlannerOptions options;
+  options.sage.checkpoint = context.checkpoint;
+  if (IsSagePlanner(c.planner)) {
+    options.sage.num_samples = c.samples;
+    options.sage.stride = c.stride;
+    options.sage.guidance.lambda = c.lambda;
   }
   Scenario scenario;
   try {
@@ -433,32 +363,26 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     // the cell is a failed episode with the reason, and the suite goes on.
     return {{"status", "failed"}, {"failure", std::string("scene: ") + e.what()}};
   }
-  std::unique_ptr<Planner> planner =
-      context.make_planner ? context.make_planner(choice) : MakePlanner(choice);
+  std::unique_ptr<Planner> planner = context.make_planner
+                                         ? context.make_planner(entry.planner, options)
+                                         : MakePlanner(entry.planner, options);
   EpisodeConfig config;
   config.duration = scenario.duration;
   config.seed = scenario.seed;
-  config.open_loop = planner_name == "sage_open_loop";
+  config.open_loop = entry.open_loop;
   config.entity_mode =
-      c.at("scene_set") == "sdd" ? EntityMotionMode::kReplay : EntityMotionMode::kSocialForce;
-  config.deadline = c.at("deadline");
+      c.scene_set == "sdd" ? EntityMotionMode::kReplay : EntityMotionMode::kSocialForce;
+  config.deadline = c.deadline;
   config.log_entities = false;
   config.provenance["cell"] = cell.key;
-  if (!context.checkpoint.empty() && IsSagePlanner(planner_name)) {
+  if (!context.checkpoint.empty() && IsSagePlanner(c.planner)) {
     config.provenance["checkpoint"] = context.checkpoint;
-    config.provenance["checkpoint_sha256"] = c.at("checkpoint_sha256").get<std::string>();
+    config.provenance["checkpoint_sha256"] = c.checkpoint_sha256;
   }
   const std::string out_dir = context.episodes_dir + "/" + cell.key;
   std::filesystem::create_directories(out_dir);
   SaveScenario(scenario, out_dir + "/scenario.json");
-  TrackingErrorHook tracking(config.physics_dt * config.control_decimation);
-  EpisodeResult result = RunEpisode(scenario, *planner, config, out_dir, &tracking);
-  const std::vector<TrackingErrorStats> stats = tracking.Stats();
-  for (size_t j = 0; j < result.robots.size() && j < stats.size(); ++j) {
-    result.robots[j].mean_tracking_error = stats[j].mean;
-    result.robots[j].max_tracking_error = stats[j].max;
-    result.robots[j].tracking_samples = stats[j].samples;
-  }
+  const EpisodeResult result = RunEpisode(scenario, *planner, config, out_dir);
   return EpisodeResultJson(result, scenario);
 }
 

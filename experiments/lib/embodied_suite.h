@@ -1,4 +1,4 @@
-// The embodied suite (issue 7): every planner executed closed loop in MuJoCo on generated
+// The embodied suite: every planner executed closed loop in MuJoCo on generated
 // (controlled, SocialGym-style) scenes and SDD replays, one cell = one episode = one JSON result.
 #pragma once
 
@@ -10,23 +10,33 @@
 #include <string>
 #include <vector>
 
-#include "experiments/lib/planner_factory.h"
+#include "common/input_error.h"
 #include "experiments/lib/shard_runner.h"
 #include "harness/episode.h"
-#include "mjcf/scenario.h"
 #include "sage_core/planner.h"
+#include "sage_core/planners/planner_registry.h"
+#include "world/scenario.h"
 
 namespace sage {
 
 // Every problem with a suite file, as one line: "<file>: <field>: <what>".
-class EmbodiedConfigError : public std::invalid_argument {
+class EmbodiedConfigError : public InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InputError::InputError;
 };
 
-// The planners of the suite: PlannerNames() plus "sage_open_loop" (SAGE's first plan executed
-// without replanning, which separates planning from replanning).
+// The planner rows of the suite: PlannerNames() plus "sage_open_loop", the "sage" planner run
+// with the open-loop episode option (its first plan executed without replanning, which separates
+// planning from replanning).
+inline constexpr char kSageOpenLoop[] = "sage_open_loop";
 const std::vector<std::string>& EmbodiedPlannerNames();
+
+// A planner row of the suite: the registry's planner and the episode option it runs with.
+struct EmbodiedPlannerEntry {
+  std::string planner;
+  bool open_loop = false;
+};
+EmbodiedPlannerEntry ResolveEmbodiedPlanner(const std::string& row);
 bool IsSagePlanner(const std::string& name);
 
 struct EmbodiedSuiteConfig {
@@ -59,23 +69,45 @@ EmbodiedSuiteConfig LoadEmbodiedSuiteConfig(const std::string& path);
 std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
                                      const std::string& checkpoint_sha256);
 
+// One cell of the suite, typed. Its JSON (EmbodiedCellJson) is the cell's TableCell::config,
+// which keys the finished results; everything that reads a cell back goes through
+// EmbodiedCellFromJson.
+struct EmbodiedCell {
+  std::string planner;    // a row of EmbodiedPlannerNames()
+  std::string scene_set;  // "controlled", "socialgym" or "sdd"
+  int n_robots = 1;
+  int seed = 0;
+  double deadline = kStepDt;
+  double duration = 20.0;
+  int entities = 12;            // generated sets: N_e requested of the generator
+  uint64_t generator_seed = 0;  // generated sets
+  std::string sdd_file;         // sdd: relative to the data root
+  int max_entities = 12;        // sdd
+  int samples = 20;             // SAGE rows
+  int stride = 10;
+  double lambda = 0.05;
+  std::string checkpoint_sha256;
+};
+
+nlohmann::json EmbodiedCellJson(const EmbodiedCell& cell);
+// Throws EmbodiedConfigError "<source>: <field>: <what>".
+EmbodiedCell EmbodiedCellFromJson(const nlohmann::json& json, const std::string& source);
+
 // The scenario a cell runs (generator episode or SDD replay), its duration already set.
 // Throws on generator or data errors (the caller records them as a failed cell).
-Scenario EmbodiedCellScenario(const nlohmann::json& cell_config, const std::string& data_root);
+Scenario EmbodiedCellScenario(const EmbodiedCell& cell, const std::string& data_root);
 
 struct EmbodiedRunContext {
   std::string checkpoint;    // SAGE planners
   std::string data_root;     // holds sdd/
   std::string episodes_dir;  // each episode's logs in <episodes_dir>/<key>/
-  int threads = 1;           // planner threads (PlannerChoice::threads)
   // Builds the planner of a cell; defaults to MakePlanner. Tests inject failing planners.
-  std::function<std::unique_ptr<Planner>(const PlannerChoice&)> make_planner;
+  std::function<std::unique_ptr<Planner>(const std::string&, const PlannerOptions&)> make_planner;
 };
 
 // Runs one cell: builds the scene and planner, runs the episode, returns its metrics (see
 // EpisodeResultJson). A scene that cannot be built or an episode that fails is a result with
 // "status": "failed" and "failure"; a planner that cannot be built (bad checkpoint) throws.
-// Tracking error comes from TrackingErrorHook (tracking_error_hook.h), not the harness's.
 nlohmann::json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context);
 
 // Per-robot metrics, the planner statistics and "episode": robot means that the aggregate

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "experiments/lib/duration_text.h"
-#include "mjcf/atomic_file.h"
+#include "common/atomic_file.h"
+#include "common/duration_text.h"
 
 namespace sage {
 namespace {

@@ -3,12 +3,13 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/split_mix64.h"
 #include "experiments/lib/table_spec.h"
 #include "sage_core/data/dataset_cache.h"
 #include "sage_core/data/dataset_spec.h"
 #include "sage_core/metrics/open_loop.h"
-#include "sage_core/model/sage_planner.h"
 #include "sage_core/planners/constant_velocity.h"
+#include "sage_core/planners/sage_planner.h"
 #include "sage_core/planners/social_force_planner.h"
 #include "sage_core/sim/episode_generator.h"
 #include "sage_core/sim/scenario_windows.h"
@@ -17,13 +18,6 @@ namespace sage {
 namespace {
 
 using nlohmann::json;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 std::string DatasetKey(const json& data) {
   return data["dataset"].get<std::string>() + "|" + data["pseudo_roles"].get<std::string>() + "|" +

@@ -9,7 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "mjcf/atomic_file.h"
+#include "common/atomic_file.h"
+#include "common/number_format.h"
 
 namespace sage {
 namespace {
@@ -37,9 +38,7 @@ std::string CsvField(const std::string& text) {
 
 std::string CsvNumber(double value) {
   if (!std::isfinite(value)) return "";
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
+  return FormatNumber(value);
 }
 
 std::string PlotLabel(const std::string& text) {

@@ -4,10 +4,10 @@
 #include <set>
 #include <sstream>
 
+#include "common/hash.h"
+#include "common/json_reader.h"
 #include "sage_core/data/pseudo_roles.h"
-#include "sage_core/hash.h"
-#include "sage_core/model/json_fields.h"
-#include "sage_core/model/sage_planner.h"
+#include "sage_core/planners/sage_planner.h"
 
 namespace sage {
 namespace {
@@ -62,7 +62,7 @@ json ResolveData(const json& data, const std::string& what, const std::string& p
                 {"entities", entities},
                 {"max_entities", max_entities}});
   } else {
-    f.Fail("source", "is '" + source + "', must be dataset or sim");
+    f.Fail("source", "unknown source '" + source + "' (known: dataset, sim)");
   }
   f.RejectUnknown();
   return out;

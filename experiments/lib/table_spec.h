@@ -9,14 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "experiments/lib/shard_runner.h"
 
 namespace sage {
 
 // Bad table definitions and failed table runs: one line naming the file and the field.
-class TableError : public std::runtime_error {
+class TableError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct TableColumn {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "harness/recording/recording_error.h"
+#include "mjcf/scene_names.h"
 
 namespace sage {
 namespace {
@@ -25,7 +26,7 @@ ArenaBounds ArenaBoundsFromWalls(const mjModel* model) {
   bool any = false;
   for (int g = 0; g < model->ngeom; ++g) {
     if (model->geom_bodyid[g] != 0) continue;
-    if (!StartsWith(model->names + model->name_geomadr[g], "wall")) continue;
+    if (!StartsWith(model->names + model->name_geomadr[g], kWallGeomPrefix)) continue;
     const mjtNum* pos = model->geom_pos + 3 * g;
     const mjtNum* size = model->geom_size + 3 * g;
     mjtNum mat[9];
@@ -80,7 +81,7 @@ mjvCamera OverviewCamera(const ArenaBounds& bounds, double margin, double fovy_d
 
 int FollowedBodyId(const mjModel* model, const CameraSpec& spec) {
   const std::string name =
-      spec.robot_body.empty() ? "robot" + std::to_string(spec.robot_index) : spec.robot_body;
+      spec.robot_body.empty() ? RobotBodyName(spec.robot_index) : spec.robot_body;
   const int id = mj_name2id(model, mjOBJ_BODY, name.c_str());
   if (id < 0) {
     throw RecordingError("recording: follow camera: the model has no body \"" + name + "\"");

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "mjcf/roles.h"
+#include "world/roles.h"
 
 namespace sage {
 

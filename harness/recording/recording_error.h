@@ -4,11 +4,13 @@
 
 #include <stdexcept>
 
+#include "common/input_error.h"
+
 namespace sage {
 
-class RecordingError : public std::runtime_error {
+class RecordingError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 }  // namespace sage

@@ -7,11 +7,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/input_error.h"
+
 namespace sage {
 
-class DataError : public std::runtime_error {
+class DataError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // "<file>:<line>: <what>" -- the message of an error in one data row.

@@ -3,10 +3,10 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "common/hash.h"
 #include "sage_core/data/data_error.h"
 #include "sage_core/data/dataset.h"
 #include "sage_core/data/window_cache.h"
-#include "sage_core/hash.h"
 
 namespace sage {
 namespace {

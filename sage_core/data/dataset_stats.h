@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "mjcf/roles.h"
 #include "sage_core/data/window.h"
+#include "world/roles.h"
 
 namespace sage {
 

@@ -5,10 +5,10 @@
 
 #include <vector>
 
-#include "mjcf/safety_profile.h"
 #include "sage_core/data/agent_track.h"
 #include "sage_core/data/pseudo_roles.h"
 #include "sage_core/data/window.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 

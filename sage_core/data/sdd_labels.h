@@ -8,7 +8,7 @@
 #include <optional>
 #include <string_view>
 
-#include "mjcf/roles.h"
+#include "world/roles.h"
 
 namespace sage {
 

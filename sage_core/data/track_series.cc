@@ -4,18 +4,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/number_format.h"
 #include "sage_core/data/data_error.h"
 
 namespace sage {
-namespace {
-
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<TrackSeries> GroupByTrack(const std::string& file, std::vector<TrackPoint> points) {
   std::stable_sort(points.begin(), points.end(), [](const TrackPoint& a, const TrackPoint& b) {

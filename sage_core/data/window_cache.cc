@@ -8,9 +8,9 @@
 #include <fstream>
 #include <unordered_map>
 
+#include "common/hash.h"
 #include "sage_core/data/byte_codec.h"
 #include "sage_core/data/data_error.h"
-#include "sage_core/hash.h"
 
 namespace sage {
 namespace {

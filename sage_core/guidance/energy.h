@@ -5,8 +5,8 @@
 
 #include <torch/torch.h>
 
-#include "controllers/velocity_kinematics.h"
-#include "mjcf/safety_profile.h"
+#include "world/heading.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 
@@ -47,8 +47,8 @@ struct EnergyContext {
 };
 
 // kHeadingEpsilon, the epsilon of theta = atan2(v_y, v_x + eps) (SPEC section 3), comes from
-// controllers/velocity_kinematics.h, so that J_soc, the metrics' SVR and the harness's
-// kinematics agree on the heading (and a file may include both headers).
+// world/heading.h, so that J_soc, the metrics' SVR and the harness's kinematics agree on the
+// heading.
 
 // Squared-distance floor under every square root (distances, speeds): sqrt(d^2
 // + floor) has a finite (zero) derivative at d = 0 where |d| has none, and

@@ -5,10 +5,10 @@
 #include <optional>
 #include <vector>
 
-#include "mjcf/roles.h"
 #include "sage_core/data/window.h"
 #include "sage_core/metrics/pooled.h"
 #include "sage_core/plan.h"
+#include "world/roles.h"
 
 namespace sage {
 

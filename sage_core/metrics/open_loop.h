@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "mjcf/safety_profile.h"
 #include "sage_core/data/window.h"
 #include "sage_core/guidance/energy.h"
 #include "sage_core/metrics/pooled.h"
 #include "sage_core/plan.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 

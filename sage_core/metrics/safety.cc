@@ -6,6 +6,8 @@
 
 #include "sage_core/guidance/energy.h"
 #include "sage_core/metrics/sample_positions.h"
+#include "world/heading.h"
+#include "world/social_ellipse.h"
 
 namespace sage {
 namespace {
@@ -159,15 +161,10 @@ Pooled SocialViolationRate(const SceneWindow& window, const std::vector<JointSam
     const Eigen::Vector2d& v = robot_samples[p.s][p.j][p.t];
     const double theta = std::atan2(v.y(), v.x() + kHeadingEpsilon);
     const Eigen::Vector2d rel = p.entity - p.robot;
-    const double d_lon = std::cos(theta) * rel.x() + std::sin(theta) * rel.y();
-    const double d_lat = -std::sin(theta) * rel.x() + std::cos(theta) * rel.y();
-    const RoleTraits& traits = TraitsOf(window.observation.entities[p.i].role);
-    bool inside = false;
-    if (d_lon >= 0.0 && traits.sigma_lon > 0.0 && traits.sigma_lat > 0.0) {
-      const double a = d_lon / traits.sigma_lon;
-      const double b = d_lat / traits.sigma_lat;
-      inside = a * a + b * b < 1.0;
-    }
+    const HeadingFrameOffset offset =
+        ToHeadingFrame(rel.x(), rel.y(), std::cos(theta), std::sin(theta));
+    const bool inside =
+        InsideSocialEllipse(TraitsOf(window.observation.entities[p.i].role), offset);
     pooled.Add(inside ? 1.0 : 0.0);
   });
   return pooled;

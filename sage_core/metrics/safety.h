@@ -11,11 +11,11 @@
 #include <optional>
 #include <vector>
 
-#include "mjcf/roles.h"
-#include "mjcf/safety_profile.h"
 #include "sage_core/data/window.h"
 #include "sage_core/metrics/pooled.h"
 #include "sage_core/plan.h"
+#include "world/roles.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 

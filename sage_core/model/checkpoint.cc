@@ -3,11 +3,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "mjcf/atomic_file.h"
-#include "sage_core/hash.h"
-#include "sage_core/model/json_fields.h"
+#include "common/atomic_file.h"
+#include "common/git_revision.h"
+#include "common/hash.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "sage_core/model/model_error.h"
-#include "sage_core/runtime.h"
 
 namespace sage {
 namespace {
@@ -104,7 +105,9 @@ void SaveCheckpoint(const std::string& path, SageModel& model, CheckpointMeta me
   WriteFileAtomically(path, file);
 }
 
-LoadedCheckpoint LoadCheckpoint(const std::string& path) {
+namespace {
+
+LoadedCheckpoint ReadCheckpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot open file");
   std::stringstream buffer;
@@ -128,7 +131,9 @@ LoadedCheckpoint LoadCheckpoint(const std::string& path) {
   JsonFields root(out.header, what, "");
   std::string format;
   root.String("format", format, true);
-  if (format != "sage-checkpoint") Fail(path, "field 'format' is '" + format + "'");
+  if (format != "sage-checkpoint") {
+    Fail(path, "format: unknown format '" + format + "' (expected sage-checkpoint)");
+  }
   out.config = ModelConfigFromJson(root.Object("model", true), what + " (model)");
   root.String("git_revision", out.meta.git_revision);
   root.String("data_hash", out.meta.data_hash);
@@ -146,7 +151,8 @@ LoadedCheckpoint LoadCheckpoint(const std::string& path) {
   const std::string weights = ReadBlob(path, out.header, "weights", body);
   out.weights_dtype = out.header["weights"].value("dtype", "float32");
   if (out.weights_dtype != "float32" && out.weights_dtype != "float16") {
-    Fail(path, "field 'weights.dtype' is '" + out.weights_dtype + "'");
+    Fail(path,
+         "weights.dtype: unknown dtype '" + out.weights_dtype + "' (known: float32, float16)");
   }
   if (!out.header["optimizer"].is_null()) {
     out.optimizer_blob = ReadBlob(path, out.header, "optimizer", body);
@@ -154,8 +160,9 @@ LoadedCheckpoint LoadCheckpoint(const std::string& path) {
 
   out.model = SageModel(out.config);
   if (out.model->ParameterCount() != out.meta.parameter_count) {
-    Fail(path, "field 'parameter_count' is " + std::to_string(out.meta.parameter_count) +
-                   ", the model of its config has " + std::to_string(out.model->ParameterCount()));
+    Fail(path, "parameter_count: " + std::to_string(out.meta.parameter_count) +
+                   ", but the model of its config has " +
+                   std::to_string(out.model->ParameterCount()));
   }
   torch::serialize::InputArchive archive;
   try {
@@ -194,6 +201,12 @@ LoadedCheckpoint LoadCheckpoint(const std::string& path) {
   return out;
 }
 
+}  // namespace
+
+LoadedCheckpoint LoadCheckpoint(const std::string& path) {
+  return ReadAs<ModelError>([&] { return ReadCheckpoint(path); });
+}
+
 void RestoreOptimizer(const LoadedCheckpoint& checkpoint, const std::string& path,
                       torch::optim::Optimizer& optimizer) {
   if (checkpoint.optimizer_blob.empty()) Fail(path, "has no optimizer state (cannot resume)");
@@ -201,7 +214,7 @@ void RestoreOptimizer(const LoadedCheckpoint& checkpoint, const std::string& pat
   try {
     archive.load_from(checkpoint.optimizer_blob.data(), checkpoint.optimizer_blob.size());
     optimizer.load(archive);
-  } catch (const ModelError&) {
+  } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     std::string reason = e.what();

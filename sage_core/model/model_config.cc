@@ -1,6 +1,6 @@
 #include "sage_core/model/model_config.h"
 
-#include "sage_core/model/json_fields.h"
+#include "common/json_reader.h"
 #include "sage_core/model/model_error.h"
 
 namespace sage {
@@ -96,7 +96,7 @@ ModelConfig ModelConfigFromJson(const nlohmann::json& json, const std::string& w
 
 void ValidateModelConfig(const ModelConfig& c, const std::string& what) {
   auto fail = [&](const std::string& field, const std::string& problem) {
-    throw ModelError(what + ": field '" + field + "' " + problem);
+    throw ModelError(what + ": " + field + ": " + problem);
   };
   if (c.encoder.d % c.encoder.heads != 0) fail("encoder.d", "must be divisible by encoder.heads");
   if (c.denoiser.d % c.denoiser.heads != 0) {

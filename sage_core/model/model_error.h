@@ -4,11 +4,13 @@
 
 #include <stdexcept>
 
+#include "common/input_error.h"
+
 namespace sage {
 
-class ModelError : public std::runtime_error {
+class ModelError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 }  // namespace sage

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "mjcf/roles.h"
+#include "world/interaction_radius.h"
+#include "world/roles.h"
 
 namespace sage {
 
@@ -15,13 +16,15 @@ double EntitySpeed(const EntityObservation& entity) {
 }
 
 double PairRadius(const EntityObservation& entity, const PerceptionConfig& config) {
-  const RoleTraits& pha = TraitsOf(Role::kPha);
-  const double r_pha = CircumscribedRadius(pha.length, pha.width);
-  const double r = CircumscribedRadius(entity.geometry.x(), entity.geometry.y());
-  const double radius =
-      config.pha_radius + std::max(0.0, r - r_pha) +
-      config.speed_horizon * std::max(0.0, EntitySpeed(entity) - config.walking_speed);
-  return std::min(radius, config.sensing_range);
+  InteractionRadiusParams params;
+  params.pha_radius = config.pha_radius;
+  params.speed_horizon = config.speed_horizon;
+  params.walking_speed = config.walking_speed;
+  params.sensing_range = config.sensing_range;
+  params.fixed_for_pha = false;  // how the shipped checkpoints were trained
+  return InteractionRadius(params, entity.role,
+                           CircumscribedRadius(entity.geometry.x(), entity.geometry.y()),
+                           EntitySpeed(entity));
 }
 
 std::vector<int> PerceivedEntities(const Observation& observation, const PerceptionConfig& config) {

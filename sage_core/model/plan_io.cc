@@ -1,61 +1,47 @@
 #include "sage_core/model/plan_io.h"
 
+#include <array>
 #include <cmath>
 
-#include "mjcf/roles.h"
-#include "mjcf/safety_profile.h"
-#include "sage_core/model/json_fields.h"
+#include "common/input_error.h"
+#include "common/json_document.h"
+#include "common/json_reader.h"
 #include "sage_core/model/model_error.h"
+#include "world/roles.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 namespace {
 
-Eigen::Vector2d Point(JsonFields& f, const std::string& key, const nlohmann::json& parent,
-                      bool required, const Eigen::Vector2d& fallback) {
-  f.Accept(key);
-  if (!parent.contains(key)) {
-    if (required) f.Fail(key, "is missing");
-    return fallback;
-  }
-  const nlohmann::json& j = parent.at(key);
-  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
-    f.Fail(key, "must be [x, y]");
-  }
-  const Eigen::Vector2d p(j[0].get<double>(), j[1].get<double>());
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) f.Fail(key, "must be finite");
-  return p;
+Eigen::Vector2d Point(JsonFields& f, const std::string& key, bool required,
+                      const Eigen::Vector2d& fallback) {
+  const nlohmann::json* j = f.Value(key, required);
+  if (j == nullptr) return fallback;
+  const std::array<double, 2> p = f.reader().Pair(*j, f.FieldName(key));
+  return Eigen::Vector2d(p[0], p[1]);
 }
 
 // Reads an 8-entry history (oldest first, null = not observed; the last entry must be given).
 // Unobserved steps hold the next observed position (the Observation convention).
-void ReadHistory(JsonFields& f, const nlohmann::json& parent, const std::string& what,
-                 const std::string& path, History& history, HistoryMask& valid) {
+void ReadHistory(JsonFields& f, History& history, HistoryMask& valid) {
   const nlohmann::json& h = f.Array("history", true);
   if (h.size() != static_cast<size_t>(kObsSteps)) {
     f.Fail("history", "must have " + std::to_string(kObsSteps) + " entries (oldest first), has " +
                           std::to_string(h.size()));
   }
+  const std::string path = f.FieldName("history");
   for (int t = kObsSteps - 1; t >= 0; --t) {
-    const std::string field = path + ".history[" + std::to_string(t) + "]";
-    const nlohmann::json& p = h[t];
-    if (p.is_null()) {
-      if (t == kObsSteps - 1) {
-        throw ModelError(what + ": field '" + field + "' must be a position (observed now)");
-      }
+    const std::string field = JsonElement(path, t);
+    if (h[t].is_null()) {
+      if (t == kObsSteps - 1) f.reader().Fail(field, "must be a position (observed now)");
       valid[t] = false;
       history[t] = history[t + 1];
       continue;
     }
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      throw ModelError(what + ": field '" + field + "' must be [x, y] or null");
-    }
-    history[t] = Eigen::Vector2d(p[0].get<double>(), p[1].get<double>());
-    if (!std::isfinite(history[t].x()) || !std::isfinite(history[t].y())) {
-      throw ModelError(what + ": field '" + field + "' must be finite");
-    }
+    const std::array<double, 2> p = f.reader().Pair(h[t], field);
+    history[t] = Eigen::Vector2d(p[0], p[1]);
     valid[t] = true;
   }
-  (void)parent;
 }
 
 nlohmann::json Sequence(const VelocitySequence& v) {
@@ -76,30 +62,32 @@ nlohmann::json Samples(const std::vector<JointSample>& samples) {
 
 }  // namespace
 
-Observation ObservationFromJson(const nlohmann::json& json, const std::string& what) {
+namespace {
+
+Observation ReadObservation(const nlohmann::json& json, const std::string& what) {
   Observation o;
   JsonFields root(json, what, "");
   std::string profile = "sim";
   root.String("profile", profile);
   const auto p = ProfileByName(profile);
-  if (!p) root.Fail("profile", "is '" + profile + "', must be eth_ucy, sim or sdd");
+  if (!p) root.Fail("profile", "unknown profile '" + profile + "' (known: eth_ucy, sim, sdd)");
   o.profile = *p;
   root.Double("time", o.time, -1e12, 1e12);
   const nlohmann::json& robots = root.Array("robots", true);
   if (robots.empty()) root.Fail("robots", "must list at least one robot");
   for (size_t j = 0; j < robots.size(); ++j) {
-    const std::string path = "robots[" + std::to_string(j) + "]";
-    JsonFields f(robots[j], what, path);
+    JsonFields f(robots[j], what, JsonElement("robots", j));
     RobotObservation r;
     int id = static_cast<int>(j);
     f.Int("id", id, INT32_MIN, INT32_MAX);
     r.id = id;
-    r.position = Point(f, "position", robots[j], true, Eigen::Vector2d::Zero());
-    r.goal = Point(f, "goal", robots[j], true, Eigen::Vector2d::Zero());
-    r.geometry = Point(f, "geometry", robots[j], false, Eigen::Vector2d(0.6, 0.5));
+    r.position = Point(f, "position", true, Eigen::Vector2d::Zero());
+    r.goal = Point(f, "goal", true, Eigen::Vector2d::Zero());
+    r.geometry = Point(f, "geometry", false, Eigen::Vector2d(0.6, 0.5));
     if (r.geometry.minCoeff() < 0.0) f.Fail("geometry", "must be non-negative");
+    f.Accept("history");  // optional for robots
     if (f.Has("history")) {
-      ReadHistory(f, robots[j], what, path, r.history, r.valid);
+      ReadHistory(f, r.history, r.valid);
     } else {
       r.history.fill(r.position);
       r.valid.fill(true);
@@ -109,7 +97,7 @@ Observation ObservationFromJson(const nlohmann::json& json, const std::string& w
         have_history_velocity
             ? Eigen::Vector2d((r.history[kObsSteps - 1] - r.history[kObsSteps - 2]) / kStepDt)
             : Eigen::Vector2d::Zero();
-    r.velocity = Point(f, "velocity", robots[j], false, from_history);
+    r.velocity = Point(f, "velocity", false, from_history);
     r.heading = r.velocity.norm() > 1e-9 ? std::atan2(r.velocity.y(), r.velocity.x()) : 0.0;
     f.Double("heading", r.heading, -1e3, 1e3);
     f.RejectUnknown();
@@ -117,8 +105,7 @@ Observation ObservationFromJson(const nlohmann::json& json, const std::string& w
   }
   const nlohmann::json& entities = root.Array("entities");
   for (size_t i = 0; i < entities.size(); ++i) {
-    const std::string path = "entities[" + std::to_string(i) + "]";
-    JsonFields f(entities[i], what, path);
+    JsonFields f(entities[i], what, JsonElement("entities", i));
     EntityObservation e;
     int id = static_cast<int>(i);
     f.Int("id", id, INT32_MIN, INT32_MAX);
@@ -127,19 +114,24 @@ Observation ObservationFromJson(const nlohmann::json& json, const std::string& w
     f.String("role", role);
     const auto parsed = ParseRole(role);
     if (!parsed || *parsed == Role::kRobot)
-      f.Fail("role", "is '" + role + "', must be PHA, HNAA or SSAA");
+      f.Fail("role", "unknown role '" + role + "' (known: PHA, HNAA, SSAA)");
     e.role = *parsed;
     const RoleTraits& traits = TraitsOf(e.role);
-    e.geometry =
-        Point(f, "geometry", entities[i], false, Eigen::Vector2d(traits.length, traits.width));
+    e.geometry = Point(f, "geometry", false, Eigen::Vector2d(traits.length, traits.width));
     if (e.geometry.minCoeff() < 0.0) f.Fail("geometry", "must be non-negative");
-    ReadHistory(f, entities[i], what, path, e.history, e.valid);
+    ReadHistory(f, e.history, e.valid);
     f.RejectUnknown();
     o.entities.push_back(e);
   }
   root.Accept("comment");
   root.RejectUnknown();
   return o;
+}
+
+}  // namespace
+
+Observation ObservationFromJson(const nlohmann::json& json, const std::string& what) {
+  return ReadAs<ModelError>([&] { return ReadObservation(json, what); });
 }
 
 Observation ReadObservationFile(const std::string& path) {

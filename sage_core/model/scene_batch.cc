@@ -3,9 +3,9 @@
 #include <cmath>
 #include <string>
 
-#include "mjcf/roles.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/perception.h"
+#include "world/roles.h"
 
 namespace sage {
 namespace {

@@ -8,9 +8,9 @@
 #include <array>
 #include <vector>
 
-#include "mjcf/roles.h"
 #include "sage_core/model/model_config.h"
 #include "sage_core/model/scene_batch.h"
+#include "world/roles.h"
 
 namespace sage {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "mjcf/safety_profile.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 namespace {

@@ -12,9 +12,11 @@
 #include <random>
 #include <sstream>
 
-#include "mjcf/atomic_file.h"
+#include "common/atomic_file.h"
+#include "common/duration_text.h"
+#include "common/json_reader.h"
+#include "common/split_mix64.h"
 #include "sage_core/model/checkpoint.h"
-#include "sage_core/model/json_fields.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/scene_batch.h"
 
@@ -23,26 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
-std::string Duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const int64_t s = static_cast<int64_t>(seconds + 0.5);
-  std::ostringstream out;
-  if (s >= 3600)
-    out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
-  else if (s >= 60)
-    out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
-  else
-    out << s << "s";
-  return out.str();
-}
 
 // Keeps the log records up to `step` (a resumed run rewrites what came after its checkpoint).
 void TruncateLog(const std::string& path, int64_t step) {
@@ -175,8 +157,8 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
   if (options.resume && fs::exists(ckpt)) {
     LoadedCheckpoint loaded = LoadCheckpoint(ckpt);
     if (loaded.meta.data_hash != data_.hash) {
-      throw ModelError("checkpoint " + ckpt + ": field 'data_hash' is " + loaded.meta.data_hash +
-                       ", this run's data hashes to " + data_.hash);
+      throw ModelError("checkpoint " + ckpt + ": data_hash: " + loaded.meta.data_hash +
+                       ", but this run's data hashes to " + data_.hash);
     }
     // Only `epochs` may change: the learning rate is constant and the data order depends on
     // (seed, epoch) alone, so a run extended to more epochs equals one configured with them.
@@ -186,8 +168,8 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
     current.erase("epochs");
     const std::string diff = FirstConfigDifference(stored, current);
     if (!diff.empty()) {
-      throw ModelError("checkpoint " + ckpt + ": config field '" + diff +
-                       "' differs from this run's config");
+      throw ModelError("checkpoint " + ckpt + ": training.run.config." + diff +
+                       ": differs from this run's config");
     }
     model_ = loaded.model;
     model_->to(device);
@@ -301,7 +283,7 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
                             << config_.epochs << " step " << step << "/" << total_steps << " loss "
                             << std::fixed << std::setprecision(4) << summary.last_loss
                             << std::setprecision(1) << "  " << wps << " windows/s  ETA "
-                            << Duration(per_step * (total_steps - step)) << std::endl;
+                            << DurationText(per_step * (total_steps - step)) << std::endl;
           options.progress->unsetf(std::ios::floatfield);
         }
         interval_loss = 0.0;

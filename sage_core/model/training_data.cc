@@ -4,11 +4,11 @@
 #include <numeric>
 #include <random>
 
+#include "common/hash.h"
+#include "common/json_reader.h"
 #include "sage_core/data/dataset_cache.h"
 #include "sage_core/data/dataset_spec.h"
 #include "sage_core/data/window_cache.h"
-#include "sage_core/hash.h"
-#include "sage_core/model/json_fields.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
 
@@ -46,7 +46,7 @@ DataConfig DataConfigFromJson(const nlohmann::json& json, const std::string& wha
   JsonFields f(json, what, "data");
   f.String("source", c.source, true);
   if (c.source != "synthetic" && c.source != "dataset" && c.source != "sim") {
-    f.Fail("source", "is '" + c.source + "', must be synthetic, dataset or sim");
+    f.Fail("source", "unknown source '" + c.source + "' (known: synthetic, dataset, sim)");
   }
   f.Int("synthetic_windows", c.synthetic_windows, 1, 10000000);
   f.Int("synthetic_robots", c.synthetic_robots, 1, 1000);

@@ -7,26 +7,20 @@
 #include <random>
 #include <stdexcept>
 
-#include "mjcf/safety_profile.h"
+#include "common/split_mix64.h"
 #include "sage_core/observation.h"
 #include "sage_core/sim/waypoint_follower.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kWallHalfThickness = 0.1;  // of the bottleneck/doorway divider (mjcf/layout.cc)
+constexpr double kWallHalfThickness = 0.1;  // of the bottleneck/doorway divider (world/layout.cc)
 constexpr double kGapApproach = 1.2;        // via-points this far either side of a gap (m)
 constexpr double kCrossingBand = 4.0;       // half width of the crossing streams (m)
 constexpr int kRobotAttempts = 200;
 constexpr int kEntityAttempts = 60;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // Draws built on the engine's raw 64-bit output only: the standard distributions are
 // implementation-defined, and the episodes must not depend on the standard library's version.

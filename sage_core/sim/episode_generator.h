@@ -10,10 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "mjcf/layout.h"
-#include "mjcf/scenario.h"
 #include "sage_core/sim/social_force.h"
 #include "sage_core/sim/unicycle_expert.h"
+#include "world/layout.h"
+#include "world/scenario.h"
 
 namespace sage {
 

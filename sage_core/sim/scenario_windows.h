@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "mjcf/scenario.h"
 #include "sage_core/data/window.h"
+#include "world/scenario.h"
 
 namespace sage {
 

@@ -6,8 +6,8 @@
 #include <array>
 #include <vector>
 
-#include "mjcf/layout.h"
-#include "mjcf/roles.h"
+#include "world/layout.h"
+#include "world/roles.h"
 
 namespace sage {
 

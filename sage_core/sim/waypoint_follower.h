@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "mjcf/scenario.h"
 #include "sage_core/sim/social_force.h"
+#include "world/scenario.h"
 
 namespace sage {
 

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/hash.h"
 #include "sage_core/data/dataset.h"
 #include "sage_core/data/dataset_cache.h"
-#include "sage_core/hash.h"
 #include "tests/data/data_test_support.h"
 
 namespace sage {

@@ -38,10 +38,13 @@ TEST(EmbodiedAggregateTest, StudentIntervalsMatchHandComputedValues) {
 
 nlohmann::json Result(const std::string& key, const std::string& planner, int n_robots,
                       const std::string& status, nlohmann::json episode) {
-  return {{"key", key},
-          {"config", {{"planner", planner}, {"n_robots", n_robots}, {"scene_set", "controlled"}}},
-          {"status", status},
-          {"episode", episode}};
+  EmbodiedCell cell;  // the other fields keep their defaults
+  cell.planner = planner;
+  cell.n_robots = n_robots;
+  cell.scene_set = "controlled";
+  cell.checkpoint_sha256 = "sha";
+  return {
+      {"key", key}, {"config", EmbodiedCellJson(cell)}, {"status", status}, {"episode", episode}};
 }
 
 TEST(EmbodiedAggregateTest, GroupsCountFailuresAsUnsuccessfulAndSkipNulls) {

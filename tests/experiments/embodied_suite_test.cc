@@ -9,11 +9,10 @@
 
 #include "embodied_test_util.h"
 #include "experiments/lib/embodied_aggregate.h"
-#include "experiments/lib/sdd_replay_scenario.h"
-#include "experiments/lib/tracking_error_hook.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
 #include "sage_core/planners/constant_velocity.h"
+#include "sage_core/sim/sdd_replay_scenario.h"
 
 namespace sage {
 namespace {
@@ -53,14 +52,16 @@ TEST(EmbodiedSuiteTest, SmokeConfigGivesEveryCellAndBadFieldsAreNamed) {
       R"({"schema": "sage-embodied/1", "name": "t", "planners": ["social_force"],
           "scene_sets": ["controlled"], "robots": [1], "seeds": [0])";
   EXPECT_EQ(ConfigError(ok + "}"), "no error");
-  EXPECT_EQ(ConfigError(ok + R"(, "durration": 3})"), "suite.json: durration: unknown field");
+  EXPECT_EQ(ConfigError(ok + R"(, "durration": 3})")
+                .rfind("suite.json: durration: unknown key (allowed: ", 0),
+            0u);
   EXPECT_EQ(ConfigError(ok + R"(, "duration": -1})"),
             "suite.json: duration: -1 is outside [0.4, 600]");
   EXPECT_NE(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["magic"],
                            "scene_sets": ["controlled"], "robots": [1], "seeds": [0]})")
                 .find("suite.json: planners[0]: unknown 'magic'"),
             std::string::npos);
-  EXPECT_NE(ConfigError("{").find("suite.json: (top level): not valid JSON"), std::string::npos);
+  EXPECT_EQ(ConfigError("{").rfind("suite.json: line 1, column ", 0), 0u) << ConfigError("{");
   EXPECT_EQ(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage"],
                            "scene_sets": ["sdd"], "robots": [1], "seeds": [0]})"),
             "suite.json: sdd: missing (scene_sets has \"sdd\")");
@@ -83,8 +84,8 @@ TEST(EmbodiedSuiteTest, EveryPlannerRunsATinyClosedLoopEpisodeWithFiniteMetrics)
     const int calls = r["planner_stats"]["calls"];
     // Replanning every 0.4 s over 2 s plans at t = 0, 0.4, ..., 2.0; open loop plans once.
     EXPECT_EQ(calls, cell.config["planner"] == "sage_open_loop" ? 1 : 6);
-    EXPECT_GT(r["robots"][0]["planned_steps"].get<int>(), 0);
-    EXPECT_GT(r["robots"][0]["tracking_samples"].get<int>(), 0);
+    EXPECT_GT(r["robots"][0]["plan_violation_rate"]["steps"].get<int>(), 0);
+    EXPECT_GT(r["robots"][0]["tracking_error"]["samples"].get<int>(), 0);
     for (const EmbodiedMetricInfo& m : EmbodiedMetrics()) {
       ASSERT_TRUE(r["episode"].contains(m.name)) << m.name;
       if (!kNullable.count(m.name)) {
@@ -148,45 +149,36 @@ Scenario OpenArena() {
   return s;
 }
 
-TEST(EmbodiedSuiteTest, TrackingErrorHookComparesEveryPlanBeforeItsSuccessor) {
+TEST(EmbodiedSuiteTest, TrackingErrorComparesEveryPlanBeforeItsSuccessor) {
   const Scenario scenario = OpenArena();
   ConstantVelocityOptions options;
   options.mode = ConstantVelocityOptions::Mode::kTowardGoal;
   options.cruise_speed = 1.0;
   const std::string out = EmbodiedTempDir("tracking");
   {
-    // Open loop the harness compares too: both must agree on every step of the single plan.
+    // Open loop: every step of the single plan is compared.
     ConstantVelocityPlanner planner(options);
     EpisodeConfig config;
     config.open_loop = true;
     config.stop_when_done = false;
-    TrackingErrorHook hook(0.02);
-    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/open", &hook);
+    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/open");
     ASSERT_FALSE(r.failed) << r.failure;
-    const TrackingErrorStats s = hook.Stats().at(0);
-    EXPECT_EQ(s.samples, 5);  // steps at 0.4, ..., 2.0 s
-    EXPECT_EQ(s.samples, r.robots[0].tracking_samples);
-    EXPECT_NEAR(s.mean, r.robots[0].mean_tracking_error, 1e-12);
-    EXPECT_NEAR(s.max, r.robots[0].max_tracking_error, 1e-12);
+    EXPECT_EQ(r.robots[0].tracking_samples, 5);  // steps at 0.4, ..., 2.0 s
     // A robot starting from rest lags a plan that starts at 1 m/s.
-    EXPECT_GT(s.max, 0.01);
+    EXPECT_GT(r.robots[0].max_tracking_error, 0.01);
   }
   {
-    // Closed loop: plans at 0, 0.4, ..., 2.0 s; each but the last has its first step compared.
+    // Closed loop: plans at 0, 0.4, ..., 2.0 s; each but the last has its first step compared
+    // on the tick its successor is issued.
     ConstantVelocityPlanner planner(options);
     EpisodeConfig config;
     config.stop_when_done = false;
-    TrackingErrorHook hook(0.02);
-    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/closed", &hook);
+    const EpisodeResult r = RunEpisode(scenario, planner, config, out + "/closed");
     ASSERT_FALSE(r.failed) << r.failure;
     EXPECT_EQ(r.planner.calls, 6);
-    const TrackingErrorStats s = hook.Stats().at(0);
-    EXPECT_EQ(s.samples, 5);
-    EXPECT_GT(s.mean, 0.0);
-    EXPECT_LT(s.mean, 0.4);  // a one-step (0.4 s, 0.4 m) lag at most
-    // The harness scores the outgoing plan before a replan too: both agree closed loop.
-    EXPECT_EQ(s.samples, r.robots[0].tracking_samples);
-    EXPECT_NEAR(s.mean, r.robots[0].mean_tracking_error, 1e-12);
+    EXPECT_EQ(r.robots[0].tracking_samples, 5);
+    EXPECT_GT(r.robots[0].mean_tracking_error, 0.0);
+    EXPECT_LT(r.robots[0].mean_tracking_error, 0.4);  // a one-step (0.4 s, 0.4 m) lag at most
   }
 }
 
@@ -213,10 +205,11 @@ class NanPlanner : public Planner {
 TEST(EmbodiedSuiteTest, APlannerThatThrowsOrReturnsNanIsAFailedEpisodeAndTheRunGoesOn) {
   const std::string out = EmbodiedTempDir("failing");
   EmbodiedRunContext context = SmokeContext(out);
-  context.make_planner = [](const PlannerChoice& choice) -> std::unique_ptr<Planner> {
-    if (choice.name == "constant_velocity") return std::make_unique<ThrowingPlanner>();
-    if (choice.name == "social_force") return std::make_unique<NanPlanner>();
-    return MakePlanner(choice);
+  context.make_planner = [](const std::string& name,
+                            const PlannerOptions& options) -> std::unique_ptr<Planner> {
+    if (name == "constant_velocity") return std::make_unique<ThrowingPlanner>();
+    if (name == "social_force") return std::make_unique<NanPlanner>();
+    return MakePlanner(name, options);
   };
   std::vector<TableCell> cells;
   for (const TableCell& cell : EmbodiedCells(SmokeSuite(), "sha")) {

@@ -11,8 +11,8 @@
 #include <set>
 #include <string>
 
+#include "common/hash.h"
 #include "experiments/lib/embodied_suite.h"
-#include "sage_core/hash.h"
 
 namespace sage::testing {
 
@@ -38,7 +38,6 @@ inline EmbodiedRunContext SmokeContext(const std::string& out_dir) {
   context.checkpoint = TinyCheckpoint();
   context.data_root = SAGE_SOURCE_DIR "/data";
   context.episodes_dir = out_dir + "/episodes";
-  context.threads = 1;
   return context;
 }
 

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "sage_core/model/checkpoint.h"
-#include "sage_core/model/sage_planner.h"
 #include "sage_core/model/synthetic_windows.h"
+#include "sage_core/planners/sage_planner.h"
 #include "tests/model/model_test_util.h"
 
 namespace sage::testing {

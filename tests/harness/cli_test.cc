@@ -25,7 +25,7 @@ struct RunResult {
 RunResult RunCli(const std::string& args, const std::string& dir) {
   const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
   const std::string command =
-      std::string(SAGE_BINARY_DIR "/experiments/sage_run ") + args + " > " + out + " 2> " + err;
+      std::string(SAGE_BINARY_DIR "/tools/sage_run ") + args + " > " + out + " 2> " + err;
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -116,7 +116,7 @@ TEST(EpisodeTest, SharpTurnPlanIsInfeasibleAsPlannedAndAsExecuted) {
 
 TEST(EpisodeTest, EveryExampleScenarioRunsAShortEpisode) {
   int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(SAGE_SOURCE_DIR "/mjcf/scenarios")) {
+  for (const auto& entry : std::filesystem::directory_iterator(SAGE_SOURCE_DIR "/scenarios")) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().string());
     const Scenario scenario = LoadScenario(entry.path().string());
@@ -154,7 +154,7 @@ TEST(EpisodeTest, EveryExampleScenarioRunsAShortEpisode) {
 }
 
 TEST(EpisodeTest, SameSeedGivesTheSameLog) {
-  const Scenario scenario = LoadScenario(SAGE_SOURCE_DIR "/mjcf/scenarios/crossing.json");
+  const Scenario scenario = LoadScenario(SAGE_SOURCE_DIR "/scenarios/crossing.json");
   EpisodeConfig config;
   config.duration = 3.0;
   SocialForcePlanner a, b;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "mjcf/scenario.h"
+#include "world/scenario.h"
 
 namespace sage::testing {
 

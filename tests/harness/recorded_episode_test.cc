@@ -31,7 +31,7 @@ int FfprobeFrames(const std::string& path) {
 }
 
 TEST(RecordedEpisodeTest, VideoFramesPngSizeAndIdenticalLogs) {
-  const Scenario scenario = LoadScenario(SAGE_SOURCE_DIR "/mjcf/scenarios/crossing.json");
+  const Scenario scenario = LoadScenario(SAGE_SOURCE_DIR "/scenarios/crossing.json");
   EpisodeConfig config;
   config.duration = 2.0;
   config.offscreen_width = 320;

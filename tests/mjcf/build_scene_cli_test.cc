@@ -21,8 +21,8 @@ using testing::ReadText;
 using testing::ScratchDir;
 using testing::WriteText;
 
-const std::string kProgram = std::string(SAGE_BINARY_DIR) + "/experiments/sage_build_scene";
-const std::string kCrossing = std::string(SAGE_SOURCE_DIR) + "/mjcf/scenarios/crossing.json";
+const std::string kProgram = std::string(SAGE_BINARY_DIR) + "/tools/sage_build_scene";
+const std::string kCrossing = std::string(SAGE_SOURCE_DIR) + "/scenarios/crossing.json";
 
 struct ProgramRun {
   int exit_code;

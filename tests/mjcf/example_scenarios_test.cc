@@ -1,4 +1,4 @@
-// The example scenarios mjcf/scenarios/<layout>.json: valid, canonical, loadable by MuJoCo, and
+// The example scenarios scenarios/<layout>.json: valid, canonical, loadable by MuJoCo, and
 // solvable (robot paths conflict, but nothing parks on a goal or stands on a start).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -6,11 +6,11 @@
 #include <set>
 #include <string>
 
-#include "mjcf/layout.h"
-#include "mjcf/scenario.h"
 #include "mjcf/scene_builder.h"
 #include "mjcf/scene_names.h"
 #include "tests/mjcf/mjcf_test_util.h"
+#include "world/layout.h"
+#include "world/scenario.h"
 
 namespace sage {
 namespace {
@@ -22,8 +22,7 @@ using testing::ModelPtr;
 using testing::ReadText;
 
 std::string ExamplePath(LayoutType type) {
-  return std::string(SAGE_SOURCE_DIR) + "/mjcf/scenarios/" + std::string(LayoutName(type)) +
-         ".json";
+  return std::string(SAGE_SOURCE_DIR) + "/scenarios/" + std::string(LayoutName(type)) + ".json";
 }
 
 double RobotRadius() {
@@ -160,7 +159,7 @@ INSTANTIATE_TEST_SUITE_P(AllLayouts, ExampleScenarioTest, ::testing::ValuesIn(Al
                          });
 
 TEST(CrossingScenarioTest, IsTheMainJob) {
-  const Scenario s = LoadScenario(std::string(SAGE_SOURCE_DIR) + "/mjcf/scenarios/crossing.json");
+  const Scenario s = LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/crossing.json");
   EXPECT_EQ(s.robots.size(), 3u);
   EXPECT_GE(s.entities.size(), 10u);
   EXPECT_LE(s.entities.size(), 14u);

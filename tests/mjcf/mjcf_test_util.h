@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "mjcf/scenario.h"
+#include "world/scenario.h"
 
 namespace sage::testing {
 

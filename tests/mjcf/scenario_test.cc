@@ -1,4 +1,4 @@
-#include "mjcf/scenario.h"
+#include "world/scenario.h"
 
 #include <gtest/gtest.h>
 

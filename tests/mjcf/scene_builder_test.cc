@@ -7,9 +7,9 @@
 #include <set>
 #include <string>
 
-#include "mjcf/layout.h"
 #include "mjcf/scene_names.h"
 #include "tests/mjcf/mjcf_test_util.h"
+#include "world/layout.h"
 
 namespace sage {
 namespace {

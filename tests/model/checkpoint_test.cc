@@ -133,7 +133,7 @@ TEST_F(CheckpointTest, CorruptTruncatedMissingAndMismatchedFilesGiveOneLineError
   header["model"]["denoiser"]["d"] = "wide";
   Write(Path("type.ckpt"), good.substr(0, first + 1) + header.dump() + good.substr(second));
   const std::string type = LoadError(Path("type.ckpt"));
-  EXPECT_NE(type.find("field 'denoiser.d' must be an integer"), std::string::npos) << type;
+  EXPECT_NE(type.find("denoiser.d: expected an integer, got a string"), std::string::npos) << type;
   for (const std::string& message : {trunc, flip, shape, type}) {
     EXPECT_EQ(message.find('\n'), std::string::npos);
   }

@@ -46,21 +46,22 @@ TEST(PlanIoTest, ReadsTheDocumentedSceneFormat) {
 
 TEST(PlanIoTest, BadFieldsGiveOneLineErrorsNamingTheField) {
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0]}]})"),
-            "scene.json: field 'robots[0].goal' is missing");
+            "scene.json: robots[0].goal: missing required field");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, "a"], "goal": [1, 1]}]})"),
-            "scene.json: field 'robots[0].position' must be [x, y]");
+            "scene.json: robots[0].position[1]: expected a number, got a string");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}],
                         "entities": [{"role": "dog", "history": []}]})"),
-            "scene.json: field 'entities[0].role' is 'dog', must be PHA, HNAA or SSAA");
+            "scene.json: entities[0].role: unknown role 'dog' (known: PHA, HNAA, SSAA)");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}],
                         "entities": [{"history": [[0,0],[0,0],[0,0],[0,0],[0,0],[0,0],[0,0],null]}]})"),
-            "scene.json: field 'entities[0].history[7]' must be a position (observed now)");
+            "scene.json: entities[0].history[7]: must be a position (observed now)");
   EXPECT_EQ(ErrorOf(R"({"robots": [], "profile": "sim"})"),
-            "scene.json: field 'robots' must list at least one robot");
+            "scene.json: robots: must list at least one robot");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1], "speed": 2}]})"),
-            "scene.json: field 'robots[0].speed' is not a known field");
+            "scene.json: robots[0].speed: unknown key (allowed: geometry, goal, heading, history, "
+            "id, position, velocity)");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}], "profile": "mars"})"),
-            "scene.json: field 'profile' is 'mars', must be eth_ucy, sim or sdd");
+            "scene.json: profile: unknown profile 'mars' (known: eth_ucy, sim, sdd)");
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "mjcf/safety_profile.h"
 #include "sage_core/model/model_error.h"
+#include "world/safety_profile.h"
 
 namespace sage {
 namespace {

@@ -112,7 +112,8 @@ TEST(TrainerTest, ResumeWithAnotherConfigNamesTheField) {
     Trainer(config, data, dir.string()).Run();
     FAIL() << "no error";
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("config field 'learning_rate'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("training.run.config.learning_rate: differs"),
+              std::string::npos)
         << e.what();
   }
   fs::remove_all(dir);

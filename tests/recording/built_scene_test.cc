@@ -6,11 +6,11 @@
 
 #include "harness/recording/camera.h"
 #include "harness/recording/offscreen_renderer.h"
-#include "mjcf/layout.h"
-#include "mjcf/scenario.h"
 #include "mjcf/scene_builder.h"
 #include "mjcf/scene_names.h"
 #include "tests/recording/recording_test_util.h"
+#include "world/layout.h"
+#include "world/scenario.h"
 
 namespace sage {
 namespace {
@@ -26,7 +26,7 @@ constexpr int kHeight = 720;
 class BuiltSceneTest : public ::testing::Test {
  protected:
   BuiltSceneTest()
-      : scenario_(LoadScenario(std::string(SAGE_SOURCE_DIR) + "/mjcf/scenarios/crossing.json")),
+      : scenario_(LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/crossing.json")),
         model_(testing_util::LoadModelFromText(BuildSceneMjcf(scenario_), "crossing")),
         data_(testing_util::MakeForwardData(model_.get())) {}
 

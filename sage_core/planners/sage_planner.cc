@@ -1,0 +1,199 @@
+#include "sage_core/planners/sage_planner.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "common/json_reader.h"
+#include "sage_core/model/checkpoint.h"
+#include "sage_core/model/model_error.h"
+#include "sage_core/model/sampler.h"
+#include "sage_core/model/scene_batch.h"
+
+namespace sage {
+namespace {
+
+void ReadWeights(JsonFields& f, EnergyWeights& w) {
+  f.Double("w_col", w.w_col, 0.0, 1e6);
+  f.Double("w_soc", w.w_soc, 0.0, 1e6);
+  f.Double("w_kin", w.w_kin, 0.0, 1e6);
+  f.Double("w_goal", w.w_goal, 0.0, 1e6);
+  f.Double("sigma_col", w.sigma_col, 1e-6, 1e6);
+  f.Double("w_r2r", w.w_r2r, 0.0, 1e6);
+  f.Bool("use_col", w.use_col);
+  f.Bool("use_soc", w.use_soc);
+  f.Bool("use_kin", w.use_kin);
+  f.Bool("use_goal", w.use_goal);
+  f.Bool("use_r2r", w.use_r2r);
+}
+
+VelocitySequence ConstantVelocity(const EntityObservation& e) {
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  if (e.valid[kObsSteps - 1] && e.valid[kObsSteps - 2]) {
+    v = (e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt;
+  }
+  VelocitySequence seq;
+  seq.fill(v);
+  return seq;
+}
+
+JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
+  // agents: [A, T, 2] float (m/s), CPU contiguous.
+  JointSample out(count);
+  const auto a = agents.accessor<float, 3>();
+  for (int64_t i = 0; i < count; ++i) {
+    for (int t = 0; t < kPredSteps; ++t)
+      out[i][t] = Eigen::Vector2d(a[first + i][t][0], a[first + i][t][1]);
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json ToJson(const SagePlannerConfig& c) {
+  const EnergyWeights& w = c.guidance.weights;
+  return {{"checkpoint", c.checkpoint},
+          {"guided", c.guided},
+          {"compute_unguided", c.compute_unguided},
+          {"num_samples", c.num_samples},
+          {"stride", c.stride},
+          {"two_stage", c.two_stage},
+          {"lambda", c.guidance.lambda},
+          {"grad_clip", c.guidance.grad_clip},
+          {"step_clip", c.guidance.step_clip},
+          {"speed_cap_factor", c.guidance.speed_cap_factor},
+          {"weights",
+           {{"w_col", w.w_col},
+            {"w_soc", w.w_soc},
+            {"w_kin", w.w_kin},
+            {"w_goal", w.w_goal},
+            {"sigma_col", w.sigma_col},
+            {"w_r2r", w.w_r2r},
+            {"use_col", w.use_col},
+            {"use_soc", w.use_soc},
+            {"use_kin", w.use_kin},
+            {"use_goal", w.use_goal},
+            {"use_r2r", w.use_r2r}}},
+          {"w_r2r_from_profile", c.w_r2r_from_profile},
+          {"seed_mode", c.seed_mode},
+          {"fixed_seed", c.fixed_seed},
+          {"name", c.name}};
+}
+
+SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what) {
+  SagePlannerConfig c;
+  JsonFields f(json, what, "");
+  f.String("checkpoint", c.checkpoint);
+  f.Bool("guided", c.guided);
+  f.Bool("compute_unguided", c.compute_unguided);
+  f.Int("num_samples", c.num_samples, 1, 10000);
+  f.Int("stride", c.stride, 1, 10000);
+  f.Bool("two_stage", c.two_stage);
+  f.Double("lambda", c.guidance.lambda, 0.0, 1e6);
+  f.Double("grad_clip", c.guidance.grad_clip, 0.0, 1e9);
+  f.Double("step_clip", c.guidance.step_clip, 0.0, 1e9);
+  f.Double("speed_cap_factor", c.guidance.speed_cap_factor, 1e-6, 1e6);
+  if (const auto& w = f.Object("weights"); !w.is_null()) {
+    JsonFields wf(w, what, "weights");
+    ReadWeights(wf, c.guidance.weights);
+    wf.RejectUnknown();
+  }
+  f.Bool("w_r2r_from_profile", c.w_r2r_from_profile);
+  f.String("seed_mode", c.seed_mode);
+  if (c.seed_mode != "per_call" && c.seed_mode != "fixed") {
+    f.Fail("seed_mode", "unknown seed mode '" + c.seed_mode + "' (known: per_call, fixed)");
+  }
+  f.UInt64("fixed_seed", c.fixed_seed);
+  f.String("name", c.name);
+  f.RejectUnknown();
+  return c;
+}
+
+SagePlanner::SagePlanner(SagePlannerConfig config) : config_(std::move(config)) {
+  if (config_.checkpoint.empty()) throw ModelError("SAGE planner: no checkpoint given");
+  model_ = LoadCheckpoint(config_.checkpoint).model;
+  model_->eval();
+}
+
+SagePlanner::SagePlanner(SagePlannerConfig config, SageModel model)
+    : config_(std::move(config)), model_(std::move(model)) {
+  model_->eval();
+}
+
+std::string SagePlanner::Name() const {
+  if (!config_.name.empty()) return config_.name;
+  std::string name = config_.guided ? "SAGE" : "SAGE-unguided";
+  if (config_.two_stage) name += "-two-stage";
+  if (!model_->config().encoder.r2r_edges) name += "-no-r2r";
+  if (model_->config().encoder.homogeneous) name += "-homogeneous";
+  return name;
+}
+
+PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  const ModelConfig& mc = model_->config();
+  const SceneBatch batch = BuildSceneBatch(observation, mc);
+  SamplerOptions options;
+  options.num_samples = config_.num_samples;
+  options.stride = config_.stride;
+  options.guided = config_.guided;
+  options.two_stage = config_.two_stage;
+  options.guidance = config_.guidance;
+  if (config_.w_r2r_from_profile) options.guidance.weights.w_r2r = observation.profile.w_r2r;
+  const uint64_t effective_seed = config_.seed_mode == "fixed" ? config_.fixed_seed : seed;
+  const SampleOutput out = SampleScenes(model_, batch, options, effective_seed);
+
+  PlanSet plan;
+  const int64_t S = config_.num_samples, R = batch.max_robots;
+  const int num_robots = batch.num_robots[0];
+  const std::vector<int>& perceived = batch.perceived[0];
+  const torch::Tensor velocities =
+      (out.samples.select(1, 0) * mc.norm.velocity_scale).to(torch::kCPU).contiguous();
+  std::vector<VelocitySequence> extrapolated(observation.entities.size());
+  std::vector<int> slot_of_entity(observation.entities.size(), -1);
+  for (size_t k = 0; k < perceived.size(); ++k) slot_of_entity[perceived[k]] = static_cast<int>(k);
+  for (size_t i = 0; i < observation.entities.size(); ++i) {
+    if (slot_of_entity[i] < 0) extrapolated[i] = ConstantVelocity(observation.entities[i]);
+  }
+  const torch::Tensor energy = out.energy.select(1, 0).to(torch::kCPU).to(torch::kFloat64);
+  for (int64_t s = 0; s < S; ++s) {
+    const torch::Tensor agents = velocities[s];
+    plan.robot_samples.push_back(Decode(agents, 0, num_robots));
+    const JointSample perceived_samples = Decode(agents, R, static_cast<int64_t>(perceived.size()));
+    JointSample entities(observation.entities.size());
+    for (size_t i = 0; i < observation.entities.size(); ++i) {
+      entities[i] = slot_of_entity[i] >= 0 ? perceived_samples[slot_of_entity[i]] : extrapolated[i];
+    }
+    plan.entity_samples.push_back(std::move(entities));
+    plan.sample_energy.push_back(energy[s].item<double>());
+  }
+  int best = 0;
+  for (int s = 1; s < static_cast<int>(S); ++s) {
+    if (plan.sample_energy[s] < plan.sample_energy[best]) best = s;
+  }
+  plan.chosen_sample = best;
+  plan.chosen = plan.robot_samples[best];
+  char text[160];
+  std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d %s samples",
+                plan.sample_energy[best], static_cast<int>(S),
+                config_.guided ? "guided" : "unguided");
+  plan.choice = text;
+  plan.timing.encoder_ms = out.encoder_ms;
+  plan.timing.denoiser_ms = out.denoiser_ms;
+  plan.timing.guidance_ms = out.guidance_ms;
+
+  if (config_.compute_unguided && config_.guided) {
+    SamplerOptions unguided = options;
+    unguided.guided = false;
+    unguided.compute_energy = false;
+    const SampleOutput u = SampleScenes(model_, batch, unguided, effective_seed);
+    const torch::Tensor uv =
+        (u.samples.select(1, 0) * mc.norm.velocity_scale).to(torch::kCPU).contiguous();
+    for (int64_t s = 0; s < S; ++s)
+      plan.unguided_robot_samples.push_back(Decode(uv[s], 0, num_robots));
+  }
+  plan.timing.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  return plan;
+}
+
+}  // namespace sage

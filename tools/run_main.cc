@@ -1,0 +1,207 @@
+// sage_run: runs one closed-loop embodied episode of a scenario with a chosen planner, or executes
+// a plan file open loop, writing scene.xml, log.jsonl, plans.jsonl, events.jsonl and summary.json.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "common/hash.h"
+#include "harness/episode.h"
+#include "harness/fixed_plan_planner.h"
+#include "harness/mujoco_handles.h"
+#include "harness/plan_file.h"
+#include "harness/recording/recording_error.h"
+#include "harness/recording_hook.h"
+#include "sage_core/planners/planner_registry.h"
+#include "sage_core/runtime.h"
+#include "world/scenario.h"
+
+namespace {
+
+constexpr int kBadInput = 2;
+constexpr int kEpisodeFailed = 3;
+
+sage::EntityMotionMode ParseEntityMode(const std::string& name) {
+  if (name == "scenario") return sage::EntityMotionMode::kScenario;
+  if (name == "replay") return sage::EntityMotionMode::kReplay;
+  return sage::EntityMotionMode::kSocialForce;
+}
+
+void PrintSummary(const sage::EpisodeResult& r) {
+  std::printf("episode: %s%s%s, %.1f s simulated in %.1f s (%.1fx real time), %d plans\n",
+              r.failed ? "FAILED" : "completed", r.failed ? ": " : "", r.failure.c_str(),
+              r.sim_time, r.wall_seconds, r.sim_time / std::max(r.wall_seconds, 1e-9),
+              r.planner.calls);
+  if (r.planner.calls > 0) {
+    std::printf("planner latency: mean %.1f ms, p95 %.1f ms, max %.1f ms, deadline misses %d\n",
+                r.planner.mean_ms, r.planner.p95_ms, r.planner.max_ms, r.planner.deadline_misses);
+  }
+  std::printf("%-6s %-8s %-8s %-9s %-9s %-9s %-8s %-8s\n", "robot", "success", "t_goal", "contacts",
+              "min_dist", "track_err", "svr", "slip_max");
+  for (size_t j = 0; j < r.robots.size(); ++j) {
+    const sage::RobotMetrics& m = r.robots[j];
+    std::printf("%-6zu %-8s %-8.2f %-9d %-9.3f %-9.3f %-8.3f %-8.3f\n", j,
+                m.success() ? "yes" : "no", m.time_to_goal,
+                m.contacts_entity + m.contacts_robot + m.contacts_wall, m.min_entity_distance,
+                m.mean_tracking_error, m.svr, m.max_lateral_slip);
+  }
+  for (size_t j = 0; j < r.plan_check.size(); ++j) {
+    const sage::RobotPlanCheck& c = r.plan_check[j];
+    std::printf(
+        "plan check robot %zu: as planned %s (speed %d, lateral %d, yaw-rate %d of %d steps; max "
+        "yaw rate %.2f rad/s); executed speed %d, lateral %d, yaw-rate %d (max yaw rate %.2f, max "
+        "slip %.3f m/s)\n",
+        j, c.planned.feasible() ? "feasible" : "INFEASIBLE", c.planned.speed, c.planned.lateral,
+        c.planned.yaw_rate, c.planned.steps, c.planned.max_yaw_rate, c.executed.speed,
+        c.executed.lateral, c.executed.yaw_rate, c.executed.max_yaw_rate, c.executed.max_lateral);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs one embodied episode of a scenario in MuJoCo: a planner replans every 0.4 s, a "
+      "tracking controller executes its plans on simulated differential-drive robots, monitors "
+      "log every kinematic, collision and social violation. With --plan-file, executes that plan "
+      "open loop and reports its kinematic feasibility as planned and as executed."};
+  std::string scenario_path, out_dir, plan_file, entity_mode = "scenario";
+  std::string planner_name = "social_force";
+  sage::PlannerOptions options;
+  sage::SagePlannerConfig& sage_options = options.sage;
+  int threads = 0;
+  sage::EpisodeConfig config;
+  double physics_hz = 500.0, control_hz = 50.0, duration = 0.0;
+  uint64_t seed = 0;
+  bool no_stop = false;
+  app.add_option("--scenario", scenario_path, "scenario JSON (world/SCENARIO.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output folder")->required();
+  app.add_option("--planner", planner_name, "planner")
+      ->check(CLI::IsMember(sage::PlannerNames()))
+      ->capture_default_str();
+  app.add_option("--checkpoint", sage_options.checkpoint, "SAGE checkpoint");
+  app.add_option("--plan-file", plan_file, "execute this plan open loop (harness/PLAN_FILE.md)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--lambda", sage_options.guidance.lambda, "SAGE guidance scale")
+      ->capture_default_str();
+  app.add_option("--samples", sage_options.num_samples, "SAGE samples per plan")
+      ->capture_default_str();
+  app.add_option("--stride", sage_options.stride, "SAGE reverse-diffusion stride")
+      ->capture_default_str();
+  app.add_flag("--two-stage", sage_options.two_stage, "SAGE two-stage variant");
+  auto* seed_option = app.add_option("--seed", seed, "episode seed (default: the scenario's)");
+  app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--entities", entity_mode, "entity motion")
+      ->check(CLI::IsMember({"scenario", "replay", "social_force"}))
+      ->capture_default_str();
+  app.add_flag("--open-loop", config.open_loop, "execute the first plan without replanning");
+  app.add_option("--physics-hz", physics_hz, "physics rate")->capture_default_str();
+  app.add_option("--control-hz", control_hz, "control rate")->capture_default_str();
+  app.add_option("--replan-period", config.replan_period, "seconds between plans")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-stop", no_stop, "run the full duration even when every robot has arrived");
+  app.add_flag("--progress", config.progress, "progress line on stderr");
+  app.add_option("--threads", threads, "CPU threads for the planner (0: all cores)");
+  bool record = false, no_overlays = false, unguided = false;
+  int png_every = 0;
+  std::string camera = "overview";
+  sage::RecorderOptions recording;
+  recording.fps = 20.0;
+  auto* record_group = app.add_option_group("recording", "headless EGL recording");
+  record_group->add_flag("--record", record, "write episode.mp4 (H.264) to the output folder");
+  record_group->add_option("--png-every", png_every, "also a PNG of every n-th frame (0: none)");
+  record_group->add_option("--fps", recording.fps, "video frame rate")->capture_default_str();
+  record_group->add_option("--width", recording.width, "frame width")->capture_default_str();
+  record_group->add_option("--height", recording.height, "frame height")->capture_default_str();
+  record_group->add_option("--camera", camera, "overview, or follow:<robot index>")
+      ->capture_default_str();
+  record_group->add_flag("--no-overlays", no_overlays, "no plans, ellipses, trails or text");
+  record_group->add_flag("--show-unguided", unguided,
+                         "SAGE: also sample unguided plans and draw them (red) beside the guided");
+  CLI11_PARSE(app, argc, argv);
+  sage_options.compute_unguided = unguided;
+
+  try {
+    sage::ConfigureRuntime(threads);
+    const sage::Scenario scenario = sage::LoadScenario(scenario_path);
+    if (physics_hz <= 0 || control_hz <= 0 || std::fmod(physics_hz, control_hz) > 1e-9) {
+      throw sage::HarnessError("--physics-hz must be a positive multiple of --control-hz");
+    }
+    config.physics_dt = 1.0 / physics_hz;
+    config.control_decimation = static_cast<int>(std::lround(physics_hz / control_hz));
+    config.duration = duration;
+    if (*seed_option) config.seed = seed;
+    config.stop_when_done = !no_stop;
+    config.entity_mode = ParseEntityMode(entity_mode);
+    config.provenance["scenario_file"] = scenario_path;
+    config.provenance["scenario_sha256"] = sage::Sha256File(scenario_path);
+
+    std::unique_ptr<sage::Planner> planner;
+    if (!plan_file.empty()) {
+      planner = std::make_unique<sage::FixedPlanPlanner>(sage::LoadPlanFile(plan_file), plan_file);
+      config.open_loop = true;
+      config.provenance["plan_file"] = plan_file;
+      config.provenance["plan_file_sha256"] = sage::Sha256File(plan_file);
+    } else {
+      planner = sage::MakePlanner(planner_name, options);
+      if (!sage_options.checkpoint.empty()) {
+        config.provenance["checkpoint"] = sage_options.checkpoint;
+        config.provenance["checkpoint_sha256"] = sage::Sha256File(sage_options.checkpoint);
+      }
+    }
+    std::unique_ptr<sage::RecordingHook> recorder;
+    if (record || png_every > 0) {
+      if (camera.rfind("follow:", 0) == 0) {
+        recording.camera.mode = sage::CameraSpec::Mode::kFollowRobot;
+        recording.camera.robot_index = std::stoi(camera.substr(7));
+      } else if (camera != "overview") {
+        throw std::invalid_argument("--camera: expected overview or follow:<robot index>");
+      }
+      if (no_overlays) {
+        sage::OverlaySwitches& o = recording.overlays;
+        o.sampled_plans = o.executed_plans = o.guided_plans = o.unguided_plans = false;
+        o.goals = o.ellipses = o.robot_trails = o.entity_trails = o.highlights = o.text = false;
+      }
+      std::filesystem::create_directories(out_dir);
+      if (record) recording.mp4_path = out_dir + "/episode.mp4";
+      if (png_every > 0) {
+        recording.png_dir = out_dir + "/frames";
+        recording.png_every = png_every;
+      }
+      recording.duration = duration > 0 ? duration : scenario.duration;
+      config.offscreen_width = std::max(config.offscreen_width, recording.width);
+      config.offscreen_height = std::max(config.offscreen_height, recording.height);
+      recorder = std::make_unique<sage::RecordingHook>(recording);
+    }
+    const sage::EpisodeResult result =
+        sage::RunEpisode(scenario, *planner, config, out_dir, recorder.get());
+    PrintSummary(result);
+    if (recorder) {
+      const sage::RecordingStats& st = recorder->stats();
+      std::printf(
+          "recording: %d frames (%d rendered) at %.0f fps, %dx%d; render %.1f s, read-back %.1f s, "
+          "encode %.1f s, png %.1f s%s%s\n",
+          st.frames, st.renders, recording.fps, recording.width, recording.height,
+          st.render_seconds, st.readback_seconds, st.encode_seconds, st.png_seconds,
+          record ? "; video " : "", record ? recording.mp4_path.c_str() : "");
+    }
+    std::printf(
+        "outputs: %s/{scene.xml,log.jsonl,robots.csv,plans.jsonl,events.jsonl,summary.json}\n",
+        out_dir.c_str());
+    return result.failed ? kEpisodeFailed : 0;
+  } catch (const sage::InputError& e) {
+    std::fprintf(stderr, "sage_run: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "sage_run: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sage_run: error: %s\n", e.what());
+    return 1;
+  }
+}

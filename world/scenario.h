@@ -1,0 +1,107 @@
+// A scenario: the layout, robots (start pose, goal), entities (role, geometry, a recorded
+// trajectory and/or a behaviour) and thresholds of one episode; read from and written to JSON.
+// The schema is documented in world/SCENARIO.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/input_error.h"
+#include "world/layout.h"
+#include "world/roles.h"
+#include "world/safety_profile.h"
+
+namespace sage {
+
+// Positions sampled every dt seconds from t0 (seconds of scenario time).
+struct TimedTrajectory {
+  double t0 = 0.0;
+  double dt = 0.4;
+  std::vector<Eigen::Vector2d> points;
+
+  double EndTime() const { return t0 + dt * (points.empty() ? 0 : points.size() - 1); }
+  // Linear interpolation; holds the first/last point outside [t0, EndTime()].
+  Eigen::Vector2d PositionAt(double t) const;
+  // Finite-difference velocity of the segment containing t; zero outside the trajectory.
+  Eigen::Vector2d VelocityAt(double t) const;
+};
+
+// Role-aware social-force behaviour (Helbing and Molnar 1995): walk from start through the
+// waypoints, reacting to robots, other entities and walls.
+struct SocialForceBehaviour {
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> waypoints;
+  double desired_speed = 0.0;  // 0: the role's nominal speed
+  double start_time = 0.0;     // stands still at start before this time
+  bool loop = false;           // cycle through the waypoints forever
+};
+
+struct EntitySpec {
+  std::string name;
+  Role role = Role::kPha;
+  Eigen::Vector2d geometry = Eigen::Vector2d::Zero();  // (length, width); role default if unset
+  std::optional<TimedTrajectory> trajectory;           // replayed when present
+  std::optional<SocialForceBehaviour> behaviour;       // simulated when present
+};
+
+struct RobotSpec {
+  std::string name;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  double yaw = 0.0;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  std::optional<TimedTrajectory> expert;  // ground-truth future of generated episodes
+};
+
+// Physical parameters of the differential-drive robot model built by mjcf/scene_builder.h (the
+// committed mjcf/robot.xml is this model with the defaults). The footprint is the robot role's
+// 0.6 x 0.5 m (SPEC section 2): the chassis is 0.6 m long and the wheels' outer faces are
+// track_width + wheel_width apart, which must not exceed 0.5 m.
+struct RobotModelSpec {
+  double wheel_radius = 0.10;      // m
+  double track_width = 0.44;       // distance between the wheel contact points (m)
+  double chassis_mass = 18.0;      // kg; wheels and casters add about 2 kg
+  double wheel_max_speed = 32.0;   // rad/s at the actuator (v = 3.2 m/s)
+  double wheel_max_torque = 12.0;  // N m, the actuator force limit
+  double wheel_width = 0.06;       // tyre width (m)
+  double wheel_mass = 0.8;         // kg each
+  double wheel_friction = 1.0;     // sliding friction coefficient of the tyres (rubber on floor)
+  double wheel_kv = 20.0;          // velocity-servo gain of the wheel motors (N m s / rad)
+  double wheel_armature = 0.03;    // reflected rotor inertia of the geared motors (kg m^2)
+  double chassis_height = 0.20;    // m
+  double ground_clearance = 0.05;  // floor to the chassis underside (m)
+  double caster_radius = 0.05;     // passive ball casters, front and back (m)
+  double caster_mass = 0.2;        // kg each
+};
+
+struct Scenario {
+  std::string name;
+  uint64_t seed = 0;
+  double duration = 30.0;  // seconds
+  SafetyProfile profile;
+  LayoutSpec layout;
+  RobotModelSpec robot_model;
+  std::vector<RobotSpec> robots;
+  std::vector<EntitySpec> entities;
+};
+
+// Every problem with a scenario file is reported as one line: "<file>: <field>: <what>".
+class ScenarioError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Parses and validates (types, finiteness, known role and layout, robots and goals clear of
+// walls). `source` names the file in error messages.
+Scenario ParseScenario(const std::string& json_text, const std::string& source);
+Scenario LoadScenario(const std::string& path);
+std::string ScenarioToJson(const Scenario& scenario);  // round-trips through ParseScenario
+void SaveScenario(const Scenario& scenario, const std::string& path);  // atomic
+
+// Role-default geometry when an entity leaves it unset.
+Eigen::Vector2d EntityGeometry(const EntitySpec& entity);
+
+}  // namespace sage
