@@ -15,6 +15,7 @@
 #include "harness/open_loop_plan_check.h"
 #include "harness/planner_latency.h"
 #include "harness/robot_contacts.h"
+#include "world/scenario_routes.h"
 
 namespace sage {
 
@@ -93,6 +94,7 @@ class EpisodeRunner {
   double control_dt_;
   std::optional<OpenLoopPlanCheck> plan_check_;
   std::vector<EpisodeHook*> hooks_;
+  std::vector<Route> routes_;
 
   std::unique_ptr<MujocoScene> scene_;
   std::unique_ptr<EntityDriver> entities_;
@@ -118,6 +120,8 @@ class EpisodeRunner {
 };
 
 void EpisodeRunner::Setup() {
+  // Before anything is written: an unreachable goal is bad input, not a half-written run.
+  std::vector<Route> routes = ScenarioRoutes(scenario_, layout_);
   std::filesystem::create_directories(out_dir_);
   SceneBuildOptions build;
   build.offscreen_width = config_.offscreen_width;
@@ -130,10 +134,10 @@ void EpisodeRunner::Setup() {
   }
   robot_radius_ = CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
   entities_ = std::make_unique<EntityDriver>(scenario_, layout_, config_.entity_mode);
-  observer_ = std::make_unique<Observer>(scenario_, layout_.obstacles);
-
   log_ = std::make_unique<EpisodeLog>(out_dir_, config_.log_entities);
-  log_->WriteHeader(scenario_, config_, seed_, planner_.Name());
+  log_->WriteHeader(scenario_, config_, seed_, planner_.Name(), routes);
+  routes_ = routes;
+  observer_ = std::make_unique<Observer>(scenario_, layout_, std::move(routes));
   std::vector<Eigen::Vector2d> starts, goals;
   for (const RobotSpec& r : scenario_.robots) {
     starts.push_back(r.start);
@@ -228,6 +232,7 @@ void EpisodeRunner::ControlTick(double t) {
     frame.plan_origins = plan_origins_;
     frame.monitor = monitor_.get();
     frame.planner = planner_.Name();
+    frame.routes = &routes_;
     for (EpisodeHook* hook : hooks_) hook->OnTick(scene_->model(), scene_->data(), frame);
   }
 }

@@ -59,7 +59,7 @@ EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_entities)
       robots_csv_(PathIn(out_dir, "robots.csv")) {}
 
 void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
-                             const std::string& planner) {
+                             const std::string& planner, const std::vector<Route>& routes) {
   const double duration = config.duration > 0 ? config.duration : scenario.duration;
   std::string csv_header = "t,robot";
   for (const char* field : kRobotFields) csv_header += std::string(",") + field;
@@ -75,6 +75,13 @@ void EpisodeLog::WriteHeader(const Scenario& scenario, const EpisodeConfig& conf
       {"entity_fields", {"x", "y", "heading"}},
       {"entities_logged", log_entities_},
   };
+  ordered_json route_points = ordered_json::array();
+  for (const Route& route : routes) {
+    ordered_json points = ordered_json::array();
+    for (const Eigen::Vector2d& p : route.points) points.push_back(ToJson(p));
+    route_points.push_back(points);
+  }
+  header["routes"] = route_points;
   log_.Write(header.dump());
 }
 

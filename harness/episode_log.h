@@ -16,8 +16,9 @@ class EpisodeLog {
 
   // The first log.jsonl record: column names, rates, seed, planner (no wall-clock values, so that
   // the same seed gives the same log byte for byte).
+  // routes[j]: robot j's route, written as "routes": [[[x, y], ...], ...].
   void WriteHeader(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
-                   const std::string& planner);
+                   const std::string& planner, const std::vector<Route>& routes);
   void WriteTick(const TickSnapshot& tick);
   void WritePlan(double t, const PlanSet& plan, const std::string& planner);
   void WriteEvent(const ViolationEvent& event);

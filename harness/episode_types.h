@@ -18,6 +18,7 @@
 #include "harness/violation_monitor.h"
 #include "sage_core/planner.h"
 #include "world/layout.h"
+#include "world/route.h"
 #include "world/scenario.h"
 
 namespace sage {
@@ -86,6 +87,7 @@ struct EpisodeFrame {
   std::vector<Eigen::Vector2d> plan_origins;  // robot positions the plan starts from
   const ViolationMonitor* monitor = nullptr;
   std::string planner;
+  const std::vector<Route>* routes = nullptr;  // every robot's route, fixed for the episode
 };
 
 class EpisodeHook {

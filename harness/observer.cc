@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "world/scenario_routes.h"
+
 namespace sage {
 namespace {
 
@@ -19,8 +21,8 @@ void FillHistory(const std::deque<std::vector<Eigen::Vector2d>>& samples, size_t
 
 }  // namespace
 
-Observer::Observer(const Scenario& scenario, const std::vector<Obstacle>& obstacles)
-    : profile_(scenario.profile), obstacles_(obstacles) {
+Observer::Observer(const Scenario& scenario, Layout layout, std::vector<Route> routes)
+    : profile_(scenario.profile), layout_(std::move(layout)), routes_(std::move(routes)) {
   const double robot_length = TraitsOf(Role::kRobot).length;
   const double robot_width = TraitsOf(Role::kRobot).width;
   for (const RobotSpec& r : scenario.robots) {
@@ -52,13 +54,17 @@ Observation Observer::Build(double t, const std::vector<Pose2>& robots) const {
   Observation obs;
   obs.time = t;
   obs.profile = profile_;
-  obs.obstacles = obstacles_;
+  obs.obstacles = layout_.obstacles;
   for (size_t j = 0; j < robots.size(); ++j) {
     RobotObservation r;
     r.id = static_cast<int>(j);
     r.position = robots[j].position;
     r.heading = robots[j].yaw;
     r.goal = goals_[j];
+    if (j < routes_.size()) {
+      r.local_goal = LocalGoal(routes_[j], r.position, LocalGoalLookahead(kRouteCruiseSpeed),
+                               &layout_, RouteClearance());
+    }
     r.geometry = robot_geometry_[j];
     FillHistory(robot_samples_, j, robots[j].position, r.history, r.valid);
     const int n = static_cast<int>(robot_samples_.size());

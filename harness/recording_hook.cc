@@ -41,6 +41,10 @@ OverlayFrame RecordingHook::BuildOverlay(const EpisodeFrame& frame) {
   o.time = tick.time;
   o.planner = frame.planner;
   o.goals = goals_;
+  if (frame.routes != nullptr) {
+    for (const Route& route : *frame.routes)
+      o.routes.push_back(Polyline{route.points, std::nullopt});
+  }
   if (frame.plan != nullptr && frame.plan_origins.size() == tick.robots.size()) {
     const PlanSet& plan = *frame.plan;
     const size_t samples = std::min(plan.robot_samples.size(), kMaxSampledPlans);

@@ -5,17 +5,15 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "world/layout.h"
+#include "world/plan_timing.h"
 #include "world/roles.h"
 #include "world/safety_profile.h"
 
 namespace sage {
-
-inline constexpr int kObsSteps = 8;     // T_obs
-inline constexpr int kPredSteps = 12;   // T_pred
-inline constexpr double kStepDt = 0.4;  // seconds per step
 
 // Index kObsSteps - 1 is t = 0 (now); index 0 is t = -7. Invalid steps (the agent was not yet
 // observed) hold a copy of the earliest valid position, so a consumer that ignores the mask still
@@ -44,10 +42,15 @@ struct RobotObservation {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // p^0
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // from the last two observed positions
   double heading = 0.0;                                // theta^0 (SPEC section 3)
-  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();      // the final goal
+  // The route point to steer for now (world/route.h LocalGoal); unset where no route is known
+  // (recorded data), where it is the final goal.
+  std::optional<Eigen::Vector2d> local_goal;
   Eigen::Vector2d geometry = Eigen::Vector2d(0.6, 0.5);
   History history = ZeroHistory();
   HistoryMask valid{};
+
+  const Eigen::Vector2d& LocalOrFinalGoal() const { return local_goal ? *local_goal : goal; }
 };
 
 struct Observation {
@@ -55,7 +58,7 @@ struct Observation {
   SafetyProfile profile;
   std::vector<RobotObservation> robots;
   std::vector<EntityObservation> entities;
-  std::vector<Obstacle> obstacles;  // static walls; SAGE ignores them, Social Force uses them
+  std::vector<Obstacle> obstacles;  // static walls (the arena boundary first)
 };
 
 }  // namespace sage

@@ -165,7 +165,8 @@ int main(int argc, char** argv) {
       if (no_overlays) {
         sage::OverlaySwitches& o = recording.overlays;
         o.sampled_plans = o.executed_plans = o.guided_plans = o.unguided_plans = false;
-        o.goals = o.ellipses = o.robot_trails = o.entity_trails = o.highlights = o.text = false;
+        o.goals = o.routes = o.ellipses = o.robot_trails = o.entity_trails = false;
+        o.highlights = o.text = false;
       }
       std::filesystem::create_directories(out_dir);
       if (record) recording.mp4_path = out_dir + "/episode.mp4";

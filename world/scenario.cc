@@ -268,7 +268,7 @@ SocialForceBehaviour ReadBehaviour(const Reader& r, const Json& value, const std
 
 RobotSpec ReadRobot(const Reader& r, const Json& value, const std::string& path, size_t index) {
   r.ExpectObject(value, path);
-  r.CheckKeys(value, path, {"name", "start", "yaw", "goal", "expert"});
+  r.CheckKeys(value, path, {"name", "start", "yaw", "goal", "waypoints", "expert"});
   RobotSpec robot;
   robot.name = "robot" + std::to_string(index);
   if (const Json* v = Reader::Optional(value, "name"))
@@ -276,6 +276,9 @@ RobotSpec ReadRobot(const Reader& r, const Json& value, const std::string& path,
   robot.start = ReadPoint(r, r.Required(value, path, "start"), Child(path, "start"));
   if (const Json* v = Reader::Optional(value, "yaw")) robot.yaw = r.Number(*v, Child(path, "yaw"));
   robot.goal = ReadPoint(r, r.Required(value, path, "goal"), Child(path, "goal"));
+  if (const Json* v = Reader::Optional(value, "waypoints")) {
+    robot.waypoints = ReadPoints(r, *v, Child(path, "waypoints"));
+  }
   if (const Json* v = Reader::Optional(value, "expert")) {
     robot.expert = ReadTrajectory(r, *v, Child(path, "expert"));
   }
@@ -345,6 +348,9 @@ void CheckPlacement(const Reader& r, const Scenario& s, const Layout& layout) {
     const std::string path = Element("robots", i);
     check_robot_point(s.robots[i].start, Child(path, "start"));
     check_robot_point(s.robots[i].goal, Child(path, "goal"));
+    for (size_t w = 0; w < s.robots[i].waypoints.size(); ++w) {
+      check_robot_point(s.robots[i].waypoints[w], Element(Child(path, "waypoints"), w));
+    }
     for (size_t j = 0; j < i; ++j) {
       const double d = (s.robots[i].start - s.robots[j].start).norm();
       if (d < 2.0 * robot_radius) {
@@ -583,6 +589,9 @@ std::string ScenarioToJson(const Scenario& s) {
     j["start"] = w.Pair(robot.start, Child(path, "start"));
     j["yaw"] = w.Number(robot.yaw, Child(path, "yaw"));
     j["goal"] = w.Pair(robot.goal, Child(path, "goal"));
+    if (!robot.waypoints.empty()) {
+      j["waypoints"] = w.Points(robot.waypoints, Child(path, "waypoints"));
+    }
     if (robot.expert) j["expert"] = w.Trajectory(*robot.expert, Child(path, "expert"));
     robots.push_back(j);
   }

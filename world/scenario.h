@@ -53,6 +53,9 @@ struct RobotSpec {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   double yaw = 0.0;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  // The route's intermediate points, start and goal excluded; empty: the harness plans the
+  // route over the layout (world/route.h).
+  std::vector<Eigen::Vector2d> waypoints;
   std::optional<TimedTrajectory> expert;  // ground-truth future of generated episodes
 };
 

@@ -46,6 +46,7 @@ struct OverlayFrame {
   std::vector<Polyline> guided_plans;    // green, as the paper's figures
   std::vector<Polyline> unguided_plans;  // red
   std::vector<Eigen::Vector2d> goals;
+  std::vector<Polyline> routes;  // each robot's global route, start to goal
   std::vector<SocialEllipse> ellipses;
   std::vector<Polyline> robot_trails;
   std::vector<Polyline> entity_trails;
@@ -60,6 +61,7 @@ struct OverlaySwitches {
   bool guided_plans = true;
   bool unguided_plans = true;
   bool goals = true;
+  bool routes = true;
   bool ellipses = true;
   bool robot_trails = true;
   bool entity_trails = true;
@@ -85,6 +87,8 @@ struct OverlayStyle {
   Rgba robot_trail_rgba = {0.15f, 0.45f, 0.95f, 0.7f};
   Rgba entity_trail_rgba = {0.45f, 0.45f, 0.45f, 0.6f};
   Rgba goal_rgba = {1.0f, 0.80f, 0.0f, 1.0f};
+  Rgba route_rgba = {1.0f, 0.80f, 0.0f, 0.55f};  // the goals' colour, dimmed
+  double route_line_pixels = 2.0;
   double goal_radius = 0.25;
   float ellipse_alpha = 0.3f;
   int ellipse_steps = 6;  // strips per side that fill the half-ellipse

@@ -239,6 +239,10 @@ OverlayGeomCount AppendOverlayGeoms(const OverlayFrame& frame, const OverlaySwit
   if (switches.ellipses) {
     for (const SocialEllipse& ellipse : frame.ellipses) AddSocialEllipse(ellipse, style, &sink);
   }
+  if (switches.routes) {
+    AddPolylines(frame.routes, Stroke::kLine, kTrailZ, style.route_line_pixels, style.route_rgba,
+                 style.trail_min_segment, &sink);
+  }
   if (switches.robot_trails) {
     AddPolylines(frame.robot_trails, Stroke::kLine, kTrailZ, style.trail_line_pixels,
                  style.robot_trail_rgba, style.trail_min_segment, &sink);

@@ -83,6 +83,8 @@ Observation ReadObservation(const nlohmann::json& json, const std::string& what)
     r.id = id;
     r.position = Point(f, "position", true, Eigen::Vector2d::Zero());
     r.goal = Point(f, "goal", true, Eigen::Vector2d::Zero());
+    if (f.Has("local_goal")) r.local_goal = Point(f, "local_goal", true, r.goal);
+    f.Accept("local_goal");
     r.geometry = Point(f, "geometry", false, Eigen::Vector2d(0.6, 0.5));
     if (r.geometry.minCoeff() < 0.0) f.Fail("geometry", "must be non-negative");
     f.Accept("history");  // optional for robots

@@ -23,10 +23,10 @@ PlanSet ConstantVelocityPlanner::Plan(const Observation& observation, uint64_t /
     if (options_.mode == ConstantVelocityOptions::Mode::kExtrapolate) {
       v.fill(robot.velocity);
     } else {
-      // Constant speed along the line to the goal; the step that would pass the goal is
-      // shortened to land on it, and the robot stands still afterwards.
+      // Constant speed along the line to the local goal (the final goal without a route); the
+      // step that would pass it is shortened to land on it, and the robot stands still after.
       const double speed = std::min(std::max(robot.velocity.norm(), options_.cruise_speed), v_max);
-      const Eigen::Vector2d to_goal = robot.goal - robot.position;
+      const Eigen::Vector2d to_goal = robot.LocalOrFinalGoal() - robot.position;
       double remaining = to_goal.norm();
       const Eigen::Vector2d direction =
           remaining > 1e-12 ? Eigen::Vector2d(to_goal / remaining) : Eigen::Vector2d::Zero();

@@ -11,7 +11,7 @@ namespace sage {
 struct ConstantVelocityOptions {
   enum class Mode {
     kExtrapolate,  // v^t = the robot's current velocity (the paper's baseline on recorded data)
-    kTowardGoal,   // straight to the goal at max(|v0|, cruise) <= v_max, stopping on it
+    kTowardGoal,   // straight to the local goal at max(|v0|, cruise) <= v_max, stopping on it
   };
   Mode mode = Mode::kExtrapolate;
   double cruise_speed = 1.0;  // m/s, toward_goal only

@@ -64,12 +64,13 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     SocialForceAgent a;
     a.position = robot.position;
     a.velocity = robot.velocity;
-    a.goal = robot.goal;
+    // Along the route: attracted by the local goal, slowing down only for the final one.
+    a.goal = robot.LocalOrFinalGoal();
     a.radius = ForceRadius(Role::kRobot, robot.geometry);
     a.desired_speed = std::min(std::max(robot.velocity.norm(), options_.cruise_speed), v_max);
     a.role = Role::kRobot;
     a.reactive = true;
-    a.stop_at_goal = true;
+    a.stop_at_goal = (a.goal - robot.goal).norm() < 1e-9;
     agents.push_back(a);
   }
   std::vector<Eigen::Vector2d> entity_velocity;

@@ -28,7 +28,8 @@ struct SocialForcePlannerOptions {
 
 // Entities move at the constant velocity of their last two valid history positions and exert
 // forces but do not react; robots react to entities, to each other and to walls, heading for
-// their goals (stopping on them), with speeds capped at the profile's v_max. The plan is the
+// their local goals along their routes (stopping on the final goal), with speeds capped at the
+// profile's v_max. The plan is the
 // 0.4 s finite differences of the rolled-out robot positions. One sample.
 class SocialForcePlanner : public Planner {
  public:

@@ -119,6 +119,7 @@ inline void ExpectSameScenario(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.robots[i].start, b.robots[i].start);
     EXPECT_EQ(a.robots[i].yaw, b.robots[i].yaw);
     EXPECT_EQ(a.robots[i].goal, b.robots[i].goal);
+    EXPECT_EQ(a.robots[i].waypoints, b.robots[i].waypoints);
     ASSERT_EQ(a.robots[i].expert.has_value(), b.robots[i].expert.has_value());
     if (a.robots[i].expert) ExpectSameTrajectory(*a.robots[i].expert, *b.robots[i].expert);
   }

@@ -166,6 +166,29 @@ Scenario RichScenario() {
   return s;
 }
 
+TEST(ScenarioParseTest, RobotWaypointsAreReadWrittenAndChecked) {
+  const std::string text =
+      Edit(R"("goal": [6, 0]})", R"("goal": [6, 0], "waypoints": [[-1, 0], [1, 0.5]]})");
+  const Scenario s = ParseScenario(text, "case.json");
+  ASSERT_EQ(s.robots[0].waypoints.size(), 2u);
+  EXPECT_EQ(s.robots[0].waypoints[1], Eigen::Vector2d(1, 0.5));
+  EXPECT_TRUE(s.robots[1].waypoints.empty());
+  const std::string written = ScenarioToJson(s);
+  EXPECT_EQ(ParseScenario(written, "again.json").robots[0].waypoints, s.robots[0].waypoints);
+  // A robot without waypoints writes none (files without routes stay as they were).
+  const std::string plain = ScenarioToJson(ParseScenario(kValid, "case.json"));
+  const size_t robots = plain.find("\"robots\""), entities = plain.find("\"entities\"");
+  ASSERT_LT(robots, entities);
+  EXPECT_EQ(plain.substr(robots, entities - robots).find("waypoints"), std::string::npos);
+
+  ExpectError(Edit(R"("goal": [6, 0]})", R"("goal": [6, 0], "waypoints": [[-1, 0], [0, 3]]})"),
+              "robots[0].waypoints[1]", "is inside a wall");
+  ExpectError(Edit(R"("goal": [6, 0]})", R"("goal": [6, 0], "waypoints": [5]})"),
+              "robots[0].waypoints[0]", "expected an array of 2 numbers");
+  ExpectError(Edit(R"("goal": [6, 0]})", R"("goal": [6, 0], "waypoints": {}})"),
+              "robots[0].waypoints", "expected an array");
+}
+
 TEST(ScenarioJsonTest, RoundTripsExactlyAndPrintsStably) {
   const Scenario original = RichScenario();
   const std::string text = ScenarioToJson(original);

@@ -59,7 +59,7 @@ TEST(PlanIoTest, BadFieldsGiveOneLineErrorsNamingTheField) {
             "scene.json: robots: must list at least one robot");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1], "speed": 2}]})"),
             "scene.json: robots[0].speed: unknown key (allowed: geometry, goal, heading, history, "
-            "id, position, velocity)");
+            "id, local_goal, position, velocity)");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}], "profile": "mars"})"),
             "scene.json: profile: unknown profile 'mars' (known: eth_ucy, sim, sdd)");
 }
