@@ -6,12 +6,10 @@
 #include <string>
 
 #include "common/hash.h"
+#include "common/input_error.h"
 #include "experiments/lib/embodied_aggregate.h"
 #include "experiments/lib/embodied_suite.h"
 #include "experiments/lib/shard_runner.h"
-#include "harness/mujoco_handles.h"
-#include "sage_core/data/data_error.h"
-#include "sage_core/model/model_error.h"
 #include "sage_core/runtime.h"
 #include "world/scenario.h"
 

@@ -106,7 +106,7 @@ normalize_table() {
     BEGIN { IGNORECASE = 1 }
     function header(n,   i) { split("", drop); for (i = 1; i <= n; ++i) if ($i ~ clock || $i ~ /runtime|latency|\(ms\)/) drop[i] = 1 }
     function blank(n,   i) { for (i = 1; i <= n; ++i) if (i in drop) $i = "-" }
-    FILENAME ~ /\.csv$/ || 1 {
+    {
       if (index($0, "|") == 1) { FS = OFS = "|"; $0 = $0; if (!in_table) { header(NF); in_table = 1 } else blank(NF) }
       else if (index($0, ",") > 0) { FS = OFS = ","; $0 = $0; if (!csv_seen) { header(NF); csv_seen = 1 } else blank(NF) }
       else in_table = 0

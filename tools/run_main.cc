@@ -7,11 +7,11 @@
 #include <memory>
 
 #include "common/hash.h"
+#include "common/input_error.h"
 #include "harness/episode.h"
 #include "harness/fixed_plan_planner.h"
 #include "harness/mujoco_handles.h"
 #include "harness/plan_file.h"
-#include "harness/recording/recording_error.h"
 #include "harness/recording_hook.h"
 #include "sage_core/planners/planner_registry.h"
 #include "sage_core/runtime.h"

@@ -184,10 +184,11 @@ Eigen::Vector2d LocalGoal(const Route& route, const Eigen::Vector2d& position, d
   const Eigen::Vector2d ahead = Advance(route, segment, along, lookahead);
   if (layout == nullptr) return ahead;
   const double need = std::min(clearance, layout->Clearance(position)) - 1e-9;
-  const double step = 0.1;  // m between the candidates tried, farthest first
+  if (need < 0.0) return ahead;  // a robot inside a wall: nothing is in sight
+  const double step = 0.1;       // m between the candidates tried, farthest first
   for (double d = lookahead; d > 0.0; d -= step) {
-    const Eigen::Vector2d candidate = d == lookahead ? ahead : Advance(route, segment, along, d);
-    if (need < 0.0 || InSight(*layout, position, candidate, need, step)) return candidate;
+    const Eigen::Vector2d candidate = Advance(route, segment, along, d);
+    if (InSight(*layout, position, candidate, need, step)) return candidate;
   }
   return Advance(route, segment, along, 0.0);
 }
