@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "harness/mujoco_handles.h"
+#include "world/route.h"
 
 namespace sage {
 namespace {
@@ -27,6 +28,12 @@ double TurningRadius(Role role) {
 }
 // A waypoint counts as reached within this distance (m); the next one becomes the goal.
 constexpr double kWaypointReach = 0.5;
+// How often an entity checks that its next waypoint is in sight (s), and the margin beyond its
+// circumscribed radius that a detour keeps from the walls (m). A check is a segment test; only a
+// blocked entity plans (A* on a 0.2 m grid), at most this often.
+constexpr double kDetourCheckPeriod = 0.5;
+constexpr double kDetourMargin = 0.05;
+constexpr double kDetourResolution = 0.2;
 
 // Attention (world/scenario.h): a distracted entity does not anticipate where others are going
 // (it reacts to where they are, hence late) and feels half their social repulsion; a hurried one
@@ -86,7 +93,7 @@ std::string_view EntityMotionModeName(EntityMotionMode mode) {
 
 EntityDriver::EntityDriver(const Scenario& scenario, const Layout& layout, EntityMotionMode mode,
                            const SocialForceParams& params)
-    : specs_(scenario.entities), obstacles_(layout.obstacles), model_(params) {
+    : specs_(scenario.entities), layout_(layout), obstacles_(layout.obstacles), model_(params) {
   states_.resize(specs_.size());
   simulated_flag_.assign(specs_.size(), false);
   for (size_t k = 0; k < specs_.size(); ++k) {
@@ -198,10 +205,27 @@ void EntityDriver::Update(double t, const std::vector<Pose2>& robot_poses,
             sim.loop ? (sim.next_waypoint + 1) % sim.waypoints.size() : sim.next_waypoint + 1;
         if (sim.loop && sim.waypoints.size() == 1) break;
       }
-      a.goal = sim.waypoints.empty() ? s.position : sim.waypoints[sim.next_waypoint];
+      const Eigen::Vector2d waypoint =
+          sim.waypoints.empty() ? s.position : sim.waypoints[sim.next_waypoint];
       const bool waiting = t < sim.start_time;
       const bool arrived = !sim.loop && sim.next_waypoint + 1 >= sim.waypoints.size() &&
-                           (a.goal - s.position).norm() < 0.2;
+                           (waypoint - s.position).norm() < 0.2;
+      if (sim.detour && (*sim.detour - s.position).norm() < kWaypointReach) {
+        sim.detour.reset();
+        sim.next_detour_check = t;
+      }
+      if (!waiting && t >= sim.next_detour_check) {
+        sim.next_detour_check = t + kDetourCheckPeriod;
+        sim.detour.reset();
+        if (!SegmentClear(layout_, s.position, waypoint, s.radius, kDetourResolution)) {
+          RoutePlannerOptions options;
+          options.clearance = s.radius + kDetourMargin;
+          options.resolution = kDetourResolution;
+          const std::optional<Route> route = PlanRoute(layout_, s.position, waypoint, options);
+          if (route && route->points.size() > 2) sim.detour = route->points[1];
+        }
+      }
+      a.goal = sim.detour ? *sim.detour : waypoint;
       a.desired_speed = waiting || arrived ? 0.0 : sim.desired_speed;
       a.reactive = !waiting;
       // Riders and vehicles meet robots as their boxes (a pedestrian's circle fits its body).

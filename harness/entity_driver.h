@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -52,6 +53,11 @@ class EntityDriver {
     int entity;  // index into the scenario's entities
     std::vector<Eigen::Vector2d> waypoints;
     size_t next_waypoint = 0;
+    // The first corner of a route around the walls to the next waypoint while that waypoint is
+    // out of sight (an entity pushed back through a door by the crowd walks round the wall
+    // instead of pressing into it), re-checked every kDetourCheckPeriod.
+    std::optional<Eigen::Vector2d> detour;
+    double next_detour_check = 0.0;
     double start_time = 0.0;
     double desired_speed = 0.0;
     bool loop = false;
@@ -68,6 +74,7 @@ class EntityDriver {
   std::vector<EntitySpec> specs_;
   std::vector<bool> simulated_flag_;
   std::vector<Simulated> simulated_;
+  Layout layout_;  // the static map the detours are planned on
   std::vector<Obstacle> obstacles_;
   SocialForceModel model_;
   std::vector<EntityState> states_;

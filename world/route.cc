@@ -11,7 +11,6 @@
 namespace sage {
 namespace {
 
-// True when every point of segment a-b keeps `clearance` (sampled at resolution / 2).
 bool InSight(const Layout& layout, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
              double clearance, double resolution) {
   const double length = (b - a).norm();
@@ -97,6 +96,11 @@ std::vector<int> SearchGrid(const Grid& grid, const std::vector<char>& free, int
 }
 
 }  // namespace
+
+bool SegmentClear(const Layout& layout, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                  double clearance, double resolution) {
+  return InSight(layout, a, b, clearance, resolution);
+}
 
 double Route::Length() const {
   double length = 0.0;

@@ -30,6 +30,11 @@ struct RoutePlannerOptions {
 std::optional<Route> PlanRoute(const Layout& layout, const Eigen::Vector2d& start,
                                const Eigen::Vector2d& goal, const RoutePlannerOptions& options);
 
+// True when every point of segment a-b keeps `clearance` from every obstacle (sampled every
+// resolution / 2 along it).
+bool SegmentClear(const Layout& layout, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                  double clearance, double resolution = 0.1);
+
 // The lookahead of LocalGoal: what a robot at its cruise speed covers in the plan horizon.
 double LocalGoalLookahead(double cruise_speed);
 
