@@ -123,6 +123,18 @@ int main(int argc, char** argv) {
   app.add_option("--orca-entity-responsibility", orca.entity_responsibility,
                  "ORCA share of avoiding an entity, (0, 1]")
       ->capture_default_str();
+  app.add_option("--orca-stall-distance", orca.stall.distance,
+                 "ORCA deadlock breaker: stalled below this motion over 2.8 s (m, 0: off)")
+      ->capture_default_str();
+  app.add_option("--orca-stall-entity-responsibility", orca.stall_entity_responsibility,
+                 "ORCA share of avoiding an entity while stalled, (0, 1]")
+      ->capture_default_str();
+  app.add_option("--orca-stall-time-horizon", orca.stall_time_horizon,
+                 "ORCA agent horizon against entities while stalled (s)")
+      ->capture_default_str();
+  app.add_option("--orca-stall-radius", orca.stall_radius,
+                 "ORCA robot radius against entities while stalled (m)")
+      ->capture_default_str();
   auto* seed_option = app.add_option("--seed", seed, "episode seed (default: the scenario's)");
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")
       ->check(CLI::PositiveNumber);

@@ -120,6 +120,13 @@ void OrcaPlannerOptions::Validate() const {
           "entity_responsibility", "must be in (0, 1]");
   Require(std::isfinite(pass_right_bias) && pass_right_bias >= 0.0 && pass_right_bias < 0.5,
           "pass_right_bias", "must be in [0, 0.5) rad");
+  stall.Validate("orca: ");
+  Require(std::isfinite(stall_entity_responsibility) && stall_entity_responsibility > 0.0 &&
+              stall_entity_responsibility <= 1.0,
+          "stall_entity_responsibility", "must be in (0, 1]");
+  RequirePositive(stall_time_horizon, "stall_time_horizon");
+  Require(std::isfinite(stall_radius) && stall_radius > 0.0 && stall_radius <= 2.0, "stall_radius",
+          "must be in (0, 2] m");
 }
 
 OrcaPlanner::OrcaPlanner(OrcaPlannerOptions options) : options_(options) { options_.Validate(); }
@@ -159,6 +166,11 @@ PlanSet OrcaPlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
     return (speed / distance) * to_target;
   };
 
+  std::vector<char> stalled(num_robots, 0);
+  for (size_t r = 0; r < num_robots; ++r) {
+    stalled[r] = RobotStalled(observation.robots[r], o.stall, observation.profile.d_goal);
+  }
+
   std::vector<HalfPlane> planes;
   std::vector<std::pair<double, size_t>> neighbors;
   const auto new_velocity = [&](size_t r) -> Eigen::Vector2d {
@@ -184,10 +196,13 @@ PlanSet OrcaPlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
     for (size_t n = 0; n < count; ++n) {
       const Agent& other = agents[neighbors[n].second];
       const bool robot = neighbors[n].second < num_robots;
+      const bool assertive = !robot && stalled[r];
+      const double radius = assertive ? std::min(self.radius, o.stall_radius) : self.radius;
       const AgentPair pair{other.position - self.position, self.velocity, other.velocity,
-                           self.radius + other.radius};
-      planes.push_back(AgentHalfPlane(pair, robot ? 0.5 : o.entity_responsibility, o.time_horizon,
-                                      dt, o.pass_right_bias));
+                           radius + other.radius};
+      planes.push_back(AgentHalfPlane(
+          pair, robot ? 0.5 : (assertive ? o.stall_entity_responsibility : o.entity_responsibility),
+          assertive ? o.stall_time_horizon : o.time_horizon, dt, o.pass_right_bias));
     }
     return SolveOrcaLinearProgram(planes, num_hard, speed_limit, preferred(r)).velocity;
   };

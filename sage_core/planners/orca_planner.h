@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sage_core/planner.h"
+#include "sage_core/planners/robot_stall.h"
 
 namespace sage {
 
@@ -42,6 +43,13 @@ struct OrcaPlannerOptions {
   // velocity obstacle: exactly head-on or symmetric encounters (swaps, crosses), whose ORCA
   // projection is a tie that leaves both agents braking, resolve by keeping to the right.
   double pass_right_bias = 0.05;
+  // The deadlock breaker: a robot that has stalled short of its goal (robot_stall.h) takes this
+  // share against entities instead, so it edges into a passage that the aware crowd then opens
+  // for it, instead of waiting at the mouth while the crowd waits for it. 1 disables it.
+  StallTest stall;
+  double stall_entity_responsibility = 0.25;
+  double stall_time_horizon = 0.5;  // s, against entities
+  double stall_radius = 0.3;        // m, the robot's own radius against entities
 
   // Throws std::invalid_argument("orca: <option>: <what>") for a NaN, non-positive or
   // out-of-range value.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace sage {
@@ -34,6 +35,19 @@ Eigen::Vector2d HistoryVelocity(const History& history, const HistoryMask& valid
   return (history[last] - history[previous]) / (kStepDt * (last - previous));
 }
 
+// Heading of an entity from its history: the direction of its newest displacement of at least
+// 5 cm from an earlier valid point; nullopt when it has not moved that far in the window.
+std::optional<double> HistoryHeading(const History& history, const HistoryMask& valid) {
+  const int last = kObsSteps - 1;
+  if (!valid[last]) return std::nullopt;
+  for (int i = last - 1; i >= 0; --i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector2d d = history[last] - history[i];
+    if (d.norm() >= 0.05) return std::atan2(d.y(), d.x());
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SocialForceParams SocialForcePlannerOptions::DefaultForces() {
@@ -52,6 +66,10 @@ SocialForceParams SocialForcePlannerOptions::DefaultForces() {
   // the three-robot episodes.
   p.role[RoleId(Role::kRobot)].agent_strength = 4.0;
   p.role[RoleId(Role::kRobot)].agent_range = 0.5;
+  // Riders and vehicles repel from the boxes they are (oriented by their observed motion), not
+  // from their circumscribed circles: a parked car's 2.4 m circle kept robots 1.7 m beyond its
+  // 0.9 m flank, short of goals beside it.
+  p.use_footprints = true;
   return p;
 }
 
@@ -59,6 +77,11 @@ SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : opti
   const double ratio = kStepDt / options_.internal_dt;
   if (!(options_.internal_dt > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9) {
     throw std::invalid_argument("SocialForcePlanner: internal_dt must divide 0.4 s");
+  }
+  options_.stall.Validate("SocialForcePlanner: ");
+  if (!std::isfinite(options_.stall_entity_range_scale) ||
+      options_.stall_entity_range_scale <= 0.0 || options_.stall_entity_range_scale > 1.0) {
+    throw std::invalid_argument("SocialForcePlanner: stall_entity_range_scale: must be in (0, 1]");
   }
 }
 
@@ -69,6 +92,20 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
   SocialForceRoleParams& robot_params = params.role[RoleId(Role::kRobot)];
   robot_params.max_speed = std::min(robot_params.max_speed, v_max);
   const SocialForceModel model(params);
+  std::vector<char> stalled(observation.robots.size(), 0);
+  bool any_stalled = false;
+  for (size_t r = 0; r < observation.robots.size(); ++r) {
+    stalled[r] = RobotStalled(observation.robots[r], options_.stall, observation.profile.d_goal);
+    any_stalled = any_stalled || stalled[r];
+  }
+  // The entities' rows set the repulsion they exert; the robot row (robot-robot) stays.
+  SocialForceParams assertive_params = params;
+  for (int role = 0; role < kNumRoles; ++role) {
+    if (role == RoleId(Role::kRobot)) continue;
+    assertive_params.role[role].agent_range *= options_.stall_entity_range_scale;
+  }
+  const SocialForceModel assertive_model(assertive_params);
+  std::vector<Eigen::Vector2d> assertive_acceleration;
 
   const size_t num_robots = observation.robots.size();
   std::vector<SocialForceAgent> agents;
@@ -96,6 +133,12 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     a.desired_speed = a.velocity.norm();
     a.role = entity.role;
     a.reactive = false;
+    if (entity.role != Role::kPha && entity.geometry.x() > 0.0 && entity.geometry.y() > 0.0) {
+      if (const std::optional<double> yaw = HistoryHeading(entity.history, entity.valid)) {
+        a.footprint = entity.geometry;
+        a.yaw = *yaw;
+      }
+    }
     agents.push_back(a);
   }
   static const std::vector<Obstacle> kNoObstacles;
@@ -113,11 +156,13 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     for (size_t r = 0; r < num_robots; ++r) before[r] = agents[r].position;
     for (int k = 0; k < substeps; ++k) {
       model.Accelerations(agents, obstacles, acceleration);
+      if (any_stalled) assertive_model.Accelerations(agents, obstacles, assertive_acceleration);
       // Robots: semi-implicit Euler with the interaction part rotated, speeds capped.
       for (size_t r = 0; r < num_robots; ++r) {
         SocialForceAgent& a = agents[r];
         const Eigen::Vector2d drive = (DesiredVelocity(a, params) - a.velocity) / tau;
-        const Eigen::Vector2d f = acceleration[r] - drive;
+        const Eigen::Vector2d f =
+            (stalled[r] ? assertive_acceleration[r] : acceleration[r]) - drive;
         a.velocity += dt * (drive + Eigen::Vector2d(c * f.x() - s * f.y(), s * f.x() + c * f.y()));
         const double cap = model.SpeedCap(a);
         const double speed = a.velocity.norm();

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sage_core/planner.h"
+#include "sage_core/planners/robot_stall.h"
 #include "sage_core/sim/social_force.h"
 
 namespace sage {
@@ -22,6 +23,12 @@ struct SocialForcePlannerOptions {
   // exactly head-on encounters, where the social force is symmetric and stalls, resolve by
   // passing on the right.
   double pass_right_bias = 0.2;
+  // The deadlock breaker: a robot that has stalled short of its goal (robot_stall.h) feels the
+  // entities' social repulsion with its range B scaled by this factor (walls and robots
+  // unchanged): as strong at contact, but short-ranged, so it edges into a passage that the aware
+  // crowd then opens for it instead of waiting at the mouth. 1 disables it.
+  StallTest stall;
+  double stall_entity_range_scale = 0.3;
 
   static SocialForceParams DefaultForces();
 };
