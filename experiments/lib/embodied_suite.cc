@@ -12,6 +12,7 @@
 #include "common/git_revision.h"
 #include "common/json_document.h"
 #include "common/json_reader.h"
+#include "common/split_mix64.h"
 #include "harness/robot_metrics_json.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
@@ -163,6 +164,33 @@ std::vector<int> ToInts(const std::vector<int64_t>& values) {
   return std::vector<int>(values.begin(), values.end());
 }
 
+CrowdBehaviourMix ReadCrowd(const Json& json, const std::string& source, const std::string& path) {
+  JsonFields f(json, source, path);
+  CrowdBehaviourMix mix;
+  std::string routes(EntityRouteModeName(mix.routes));
+  f.String("routes", routes);
+  const std::optional<EntityRouteMode> mode = ParseEntityRouteMode(routes);
+  if (!mode) f.Fail("routes", "unknown '" + routes + "' (expected loop or once)");
+  mix.routes = *mode;
+  f.Double("invisible_share", mix.invisible_share, 0.0, 1.0);
+  f.Double("distracted_share", mix.distracted_share, 0.0, 1.0);
+  f.Double("hurried_share", mix.hurried_share, 0.0, 1.0);
+  f.RejectUnknown();
+  try {
+    mix.Validate();
+  } catch (const std::invalid_argument&) {
+    f.Fail("invisible_share", "the three shares must sum to at most 1");
+  }
+  return mix;
+}
+
+Json CrowdJson(const CrowdBehaviourMix& mix) {
+  return {{"routes", std::string(EntityRouteModeName(mix.routes))},
+          {"invisible_share", mix.invisible_share},
+          {"distracted_share", mix.distracted_share},
+          {"hurried_share", mix.hurried_share}};
+}
+
 EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
   JsonFields f(root, source, "");
   const JsonReader& r = f.reader();
@@ -184,6 +212,9 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
   int64_t generator_seed = 0;
   f.Int64("generator_seed", generator_seed, 0, 1 << 30);
   c.generator_seed = static_cast<uint64_t>(generator_seed);
+  if (const Json& crowd = f.Object("crowd"); !crowd.is_null()) {
+    c.crowd = ReadCrowd(crowd, source, "crowd");
+  }
   f.Double("deadline", c.deadline, 1e-3, 60.0);
   if (const Json& sage = f.Object("sage"); !sage.is_null()) {
     JsonFields s(sage, source, "sage");
@@ -255,6 +286,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.duration = config.duration;
             cell.entities = config.entities;
             cell.generator_seed = config.generator_seed;
+            cell.crowd = config.crowd;
           }
           if (IsSagePlanner(planner)) {
             cell.samples = config.samples;
@@ -284,6 +316,8 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
   } else {
     j["entities"] = cell.entities;
     j["generator_seed"] = cell.generator_seed;
+    // Only when set, so that cells of suites without it keep their configs (and keys' results).
+    if (!cell.crowd.IsDefault()) j["crowd"] = CrowdJson(cell.crowd);
   }
   if (IsSagePlanner(cell.planner)) {
     j["samples"] = cell.samples;
@@ -311,6 +345,9 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
     } else {
       f.Int("entities", cell.entities, 0, 200, true);
       f.UInt64("generator_seed", cell.generator_seed, true);
+      if (const Json& crowd = f.Object("crowd"); !crowd.is_null()) {
+        cell.crowd = ReadCrowd(crowd, source, "crowd");
+      }
     }
     if (IsSagePlanner(cell.planner)) {
       f.Int("samples", cell.samples, 1, 256, true);
@@ -342,6 +379,7 @@ Scenario EmbodiedCellScenario(const EmbodiedCell& cell, const std::string& data_
   generator.min_robots = generator.max_robots = cell.n_robots;
   generator.entities = cell.entities;
   Scenario scenario = EpisodeGenerator(generator).Generate(static_cast<uint64_t>(cell.seed));
+  ApplyCrowdBehaviourMix(cell.crowd, SplitMix64(scenario.seed ^ 0x63726f7764ULL), scenario);
   // The episode protocol sets each robot's time limit from its route; the cell's duration caps
   // the episode, which lasts no longer than its slowest robot's limit.
   double longest = 0.0;

@@ -15,6 +15,7 @@
 #include "harness/episode.h"
 #include "sage_core/planner.h"
 #include "sage_core/planners/planner_registry.h"
+#include "sage_core/sim/crowd_behaviour.h"
 #include "world/scenario.h"
 
 namespace sage {
@@ -48,6 +49,7 @@ struct EmbodiedSuiteConfig {
   double duration = 20.0;               // s per generated episode
   int entities = 12;                    // N_e requested of the generator
   uint64_t generator_seed = 0;
+  CrowdBehaviourMix crowd;     // generated sets: how their entities walk and perceive the robots
   double sdd_duration = 12.0;  // s per SDD replay
   int sdd_max_entities = 12;
   std::vector<std::string> sdd_files;  // relative to the data root; seed picks seed % size
@@ -81,6 +83,7 @@ struct EmbodiedCell {
   double duration = 20.0;
   int entities = 12;            // generated sets: N_e requested of the generator
   uint64_t generator_seed = 0;  // generated sets
+  CrowdBehaviourMix crowd;      // generated sets; written to the cell's JSON unless the default
   std::string sdd_file;         // sdd: relative to the data root
   int max_entities = 12;        // sdd
   int samples = 20;             // SAGE rows

@@ -70,6 +70,51 @@ TEST(EmbodiedSuiteTest, SmokeConfigGivesEveryCellAndBadFieldsAreNamed) {
             "suite.json: robots[0]: 0 is outside [1, 64]");
 }
 
+TEST(EmbodiedSuiteTest, CrowdMixReachesTheCellsAndTheirScenesAndBadSharesAreNamed) {
+  const std::string ok =
+      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["social_force"],
+          "scene_sets": ["controlled"], "robots": [1], "seeds": [3], "entities": 12)";
+  EXPECT_EQ(ConfigError(ok + R"(, "crowd": {"routes": "twice"}})"),
+            "suite.json: crowd.routes: unknown 'twice' (expected loop or once)");
+  EXPECT_EQ(ConfigError(ok + R"(, "crowd": {"invisible_share": 1.5}})"),
+            "suite.json: crowd.invisible_share: 1.5 is outside [0, 1]");
+  EXPECT_EQ(ConfigError(ok + R"(, "crowd": {"invisible_share": 0.6, "hurried_share": 0.6}})"),
+            "suite.json: crowd.invisible_share: the three shares must sum to at most 1");
+  EXPECT_EQ(ConfigError(ok + R"(, "crowd": {"shares": 1}})")
+                .rfind("suite.json: crowd.shares: unknown key", 0),
+            0u);
+
+  // Without a crowd object the cells keep the configs (and so the results) they had.
+  const EmbodiedSuiteConfig plain = ParseEmbodiedSuiteConfig(ok + "}", "suite.json");
+  EXPECT_FALSE(EmbodiedCells(plain, "")[0].config.contains("crowd"));
+  const EmbodiedSuiteConfig mixed = ParseEmbodiedSuiteConfig(
+      ok + R"(, "crowd": {"routes": "once", "invisible_share": 0.25}})", "suite.json");
+  const TableCell cell = EmbodiedCells(mixed, "")[0];
+  ASSERT_TRUE(cell.config.contains("crowd"));
+  EXPECT_EQ(cell.config["crowd"]["routes"], "once");
+  const EmbodiedCell typed = EmbodiedCellFromJson(cell.config, "cell");
+  EXPECT_EQ(typed.crowd.routes, EntityRouteMode::kOnce);
+  EXPECT_DOUBLE_EQ(typed.crowd.invisible_share, 0.25);
+
+  const Scenario before =
+      EmbodiedCellScenario(EmbodiedCellFromJson(EmbodiedCells(plain, "")[0].config, "cell"), "");
+  const Scenario after = EmbodiedCellScenario(typed, "");
+  ASSERT_EQ(before.entities.size(), after.entities.size());
+  int invisible = 0, simulated = 0;
+  for (size_t k = 0; k < after.entities.size(); ++k) {
+    if (!after.entities[k].behaviour) continue;
+    ++simulated;
+    EXPECT_TRUE(before.entities[k].behaviour->loop);
+    EXPECT_FALSE(after.entities[k].behaviour->loop);
+    EXPECT_LE(after.entities[k].behaviour->waypoints.size(),
+              before.entities[k].behaviour->waypoints.size());
+    invisible += after.entities[k].behaviour->robot_awareness == RobotAwareness::kInvisible;
+  }
+  EXPECT_EQ(invisible, static_cast<int>(std::lround(0.25 * simulated)));
+  // The same cell draws the same entities (the mix is seeded by the episode).
+  EXPECT_EQ(ScenarioToJson(after), ScenarioToJson(EmbodiedCellScenario(typed, "")));
+}
+
 TEST(EmbodiedSuiteTest, EveryPlannerRunsATinyClosedLoopEpisodeWithFiniteMetrics) {
   const std::string out = EmbodiedTempDir("planners");
   const EmbodiedRunContext context = SmokeContext(out);
