@@ -78,6 +78,9 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--planner orca --orca-time-horizon 0", "time_horizon"},
       {"--planner orca --orca-internal-dt 0.3", "internal_dt"},
       {"--planner orca --orca-entity-responsibility nan", "entity_responsibility"},
+      {"--planner orca --orca-stall-distance -1", "stall_distance"},
+      {"--planner orca --orca-stall-radius 0", "stall_radius"},
+      {"--planner orca --orca-stall-time-horizon inf", "stall_time_horizon"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];
