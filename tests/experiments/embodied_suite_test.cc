@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <regex>
+#include <set>
 
 #include "embodied_test_util.h"
 #include "experiments/lib/embodied_aggregate.h"
@@ -68,6 +72,32 @@ TEST(EmbodiedSuiteTest, SmokeConfigGivesEveryCellAndBadFieldsAreNamed) {
   EXPECT_EQ(ConfigError(R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage"],
                            "scene_sets": ["controlled"], "robots": [0], "seeds": [0]})"),
             "suite.json: robots[0]: 0 is outside [1, 64]");
+}
+
+TEST(EmbodiedSuiteTest, EveryShippedSuiteParsesToTheCellCountItsDescriptionStates) {
+  int checked = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(SAGE_SOURCE_DIR "/experiments/configs")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("embodied_", 0) != 0 || entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(name);
+    const EmbodiedSuiteConfig config = LoadEmbodiedSuiteConfig(entry.path().string());
+    const std::vector<TableCell> cells = EmbodiedCells(config, "sha");
+    std::set<std::string> keys;
+    for (const TableCell& cell : cells) keys.insert(cell.key);
+    EXPECT_EQ(keys.size(), cells.size());
+    const nlohmann::json root = nlohmann::json::parse(std::ifstream(entry.path()));
+    const std::string description = root.value("description", "");
+    const std::smatch match = [&] {
+      std::smatch m;
+      std::regex_search(description, m, std::regex("([0-9]+) cells\\."));
+      return m;
+    }();
+    if (match.empty()) continue;
+    EXPECT_EQ(cells.size(), std::stoul(match[1].str()));
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
 }
 
 TEST(EmbodiedSuiteTest, CrowdMixReachesTheCellsAndTheirScenesAndBadSharesAreNamed) {
