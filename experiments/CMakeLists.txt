@@ -14,7 +14,7 @@ foreach(source ${program_sources})
   string(REGEX REPLACE "_main$" "" name ${stem})
   add_executable(sage_${name} ${source})
   target_compile_definitions(sage_${name} PRIVATE SAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(sage_${name} PRIVATE sage_experiments CLI11::CLI11)
+  target_link_libraries(sage_${name} PRIVATE sage_experiments sage_command_line)
   target_precompile_headers(sage_${name} REUSE_FROM sage_torch_pch)
 endforeach()
 

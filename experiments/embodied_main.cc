@@ -3,8 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
+#include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
 #include "experiments/lib/embodied_aggregate.h"
@@ -50,12 +52,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--data-root", data_root, "folder holding sdd/")->capture_default_str();
   app.add_flag("--progress", progress, "progress line on stderr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    return Error(e.what(), kBadInput);
-  }
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
     if (threads < 0) throw std::invalid_argument("--threads: must not be negative");

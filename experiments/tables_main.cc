@@ -5,8 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "common/command_line.h"
 #include "common/git_revision.h"
 #include "experiments/lib/shard_runner.h"
 #include "experiments/lib/table_cell.h"
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("--cache-dir", runner_options.cache_dir, "window cache folder");
   app.add_flag("--progress", progress, "a progress line per finished cell on stderr");
   app.add_flag("--list", list, "print the known table names and exit");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   if (list) {
     for (const std::string& name : sage::TableNames()) std::cout << name << "\n";

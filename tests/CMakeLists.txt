@@ -21,7 +21,7 @@ endfunction()
 # The suites that use LibTorch share its precompiled header; the others build without Torch.
 set(sage_torch_test_suites sim guidance model planners harness experiments)
 
-sage_add_test_suite(common sage_common)
+sage_add_test_suite(common sage_common sage_command_line)
 sage_add_test_suite(world sage_world)
 sage_add_test_suite(controllers sage_controllers)
 sage_add_test_suite(mjcf sage_mjcf mujoco::mujoco)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "common/command_line.h"
 #include "mjcf/scene_builder.h"
 #include "world/scenario.h"
 
@@ -41,14 +42,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-goal-markers", no_goal_markers, "leave out the goal marker sites");
   app.add_flag("--robot-model", robot_model,
                "write the stand-alone robot model (mjcf/robot.xml) instead of a scene");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "sage_build_scene: " << e.what() << " (see --help)\n";
-    return kBadInput;
-  }
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   const auto size = ParseSize(offscreen);
   if (!size) {

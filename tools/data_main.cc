@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/command_line.h"
 #include "sage_core/data/data_error.h"
 #include "sage_core/data/dataset.h"
 #include "sage_core/data/dataset_cache.h"
@@ -246,12 +247,7 @@ int main(int argc, char** argv) {
   app.add_flag("--time-build", s.time_build,
                "also time a fresh build when a cache was loaded (nothing is rewritten)");
   app.add_flag("--json", s.json, "print one JSON document instead of the table");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
     std::vector<Report> reports;

@@ -9,12 +9,14 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/command_line.h"
 #include "common/duration_text.h"
 #include "sage_core/sim/episode_generator.h"
 #include "world/scenario.h"
@@ -105,11 +107,7 @@ int Run(int argc, char** argv) {
       ->check(CLI::Range(0, 10000000))
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   sage::EpisodeGeneratorConfig config;
   config.set = *sage::ParseEpisodeSet(set_name);

@@ -3,8 +3,10 @@
 // Usage: sage_plan --checkpoint model.ckpt --scene scene.json [--out plan.json] [--seed 1]
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 
 #include "common/atomic_file.h"
+#include "common/command_line.h"
 #include "common/json_reader.h"
 #include "sage_core/model/plan_io.h"
 #include "sage_core/planners/sage_planner.h"
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
   app.add_flag("--unguided", unguided, "no guidance");
   app.add_flag("--two-stage", two_stage, "entities first and frozen, then robots");
   app.add_flag("--also-unguided", also_unguided, "also report the unguided samples");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
   try {
     sage::ConfigureRuntime(threads);
     sage::SagePlannerConfig config;

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <utility>
 
+#include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
 #include "harness/episode.h"
@@ -137,7 +139,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   auto* seed_option = app.add_option("--seed", seed, "episode seed (default: the scenario's)");
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(sage::PositiveFinite());
   app.add_option("--entities", entity_mode, "entity motion")
       ->check(CLI::IsMember({"scenario", "replay", "social_force"}))
       ->capture_default_str();
@@ -146,7 +148,7 @@ int main(int argc, char** argv) {
   app.add_option("--control-hz", control_hz, "control rate")->capture_default_str();
   app.add_option("--replan-period", config.replan_period, "seconds between plans")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(sage::PositiveFinite());
   app.add_flag("--no-stop", no_stop, "run the full duration even when every robot is done");
   app.add_flag("--end-on-collision", config.end_on_collision,
                "a robot is done at its first at-fault contact (CrowdNav)");
@@ -168,15 +170,7 @@ int main(int argc, char** argv) {
   record_group->add_flag("--no-overlays", no_overlays, "no plans, ellipses, trails or text");
   record_group->add_flag("--show-unguided", unguided,
                          "SAGE: also sample unguided plans and draw them (red) beside the guided");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {  // --help
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // Bad command-line input is bad input like any other: one line, exit 2.
-    std::fprintf(stderr, "sage_run: %s\n", e.what());
-    return 2;
-  }
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
   for (const auto& [name, value] :
        {std::pair<const char*, double>{"--w-obs", sage_options.guidance.weights.w_obs},
         {"--replan-period", config.replan_period},

@@ -3,7 +3,9 @@
 // checkpoint. Usage: sage_train --config experiments/configs/train_eth_ucy_zara1.json --out DIR
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 
+#include "common/command_line.h"
 #include "common/git_revision.h"
 #include "common/json_reader.h"
 #include "sage_core/model/model_error.h"
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-after-steps", stop_after, "stop (checkpointed) after this many steps");
   app.add_flag("--no-resume", no_resume,
                "start afresh even when the run directory has a checkpoint");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
     const sage::RuntimeReport runtime = sage::ConfigureRuntime(threads);

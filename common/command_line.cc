@@ -1,0 +1,51 @@
+#include "common/command_line.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+namespace sage {
+namespace {
+
+// CLI11 ends some messages with a newline or adds a second line; the contract is one line.
+std::string OneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    const std::string program =
+        argc > 0 && argv[0] != nullptr ? std::filesystem::path(argv[0]).filename().string() : "";
+    std::fprintf(stderr, "%s: %s\n", program.c_str(), OneLine(e.what()).c_str());
+    return kExitBadInput;
+  }
+  return std::nullopt;
+}
+
+CLI::Validator PositiveFinite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::istringstream in(text);
+        double value = 0.0;
+        in >> value;
+        if (in.fail() || !in.eof() || !std::isfinite(value) || value <= 0.0) {
+          return "must be a positive number, not " + text;
+        }
+        return {};
+      },
+      "POSITIVE");
+}
+
+}  // namespace sage
