@@ -137,6 +137,21 @@ int main(int argc, char** argv) {
   app.add_option("--orca-stall-radius", orca.stall_radius,
                  "ORCA robot radius against entities while stalled (m)")
       ->capture_default_str();
+  // Social Force headway (sage_core/planners/social_force_planner.h), validated likewise.
+  sage::SocialForcePlannerOptions::Headway& headway = options.social_force.headway;
+  app.add_option("--sf-headway-deceleration", headway.deceleration,
+                 "Social Force headway: braking kept in hand behind an entity (m/s^2, 0: off)")
+      ->capture_default_str();
+  app.add_option("--sf-headway-reaction-time", headway.reaction_time,
+                 "Social Force headway reaction time (s)")
+      ->capture_default_str();
+  app.add_option("--sf-headway-margin", headway.margin, "Social Force headway gap kept (m)")
+      ->capture_default_str();
+  app.add_option("--sf-headway-range", headway.range, "Social Force headway range (m of gap)")
+      ->capture_default_str();
+  app.add_option("--sf-headway-oncoming-speed", headway.oncoming_speed,
+                 "Social Force headway: entities closing faster are left to the forces (m/s)")
+      ->capture_default_str();
   auto* seed_option = app.add_option("--seed", seed, "episode seed (default: the scenario's)");
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")
       ->check(sage::PositiveFinite());

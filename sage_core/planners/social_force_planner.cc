@@ -5,6 +5,10 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <string>
+
+#include "common/number_format.h"
+#include "world/layout.h"
 
 namespace sage {
 namespace {
@@ -48,7 +52,74 @@ std::optional<double> HistoryHeading(const History& history, const HistoryMask& 
   return std::nullopt;
 }
 
+// The gap from a robot to an entity and the unit direction from the robot into it: to the box of
+// an entity with a footprint, else between the circles.
+struct EntityGap {
+  double gap;
+  Eigen::Vector2d direction;
+};
+
+EntityGap GapTo(const SocialForceAgent& robot, const SocialForceAgent& entity) {
+  if (entity.footprint.x() > 0.0 && entity.footprint.y() > 0.0) {
+    Obstacle box;
+    box.shape = Obstacle::Shape::kBox;
+    box.center = entity.position;
+    box.half_extents = 0.5 * entity.footprint;
+    box.yaw = entity.yaw;
+    return {SignedDistance(box, robot.position) - robot.radius,
+            -ObstacleNormal(box, robot.position)};
+  }
+  const Eigen::Vector2d d = entity.position - robot.position;
+  const double distance = d.norm();
+  if (distance < 1e-9) return {-robot.radius - entity.radius, Eigen::Vector2d::Zero()};
+  return {distance - robot.radius - entity.radius, d / distance};
+}
+
+// Removes the part of the robot's velocity towards `other` that exceeds the speed from which it
+// could stop, after the reaction time, `margin` short of it: v t_r + v^2 / (2 a) = gap.
+void LimitClosing(const SocialForcePlannerOptions::Headway& headway, const SocialForceAgent& other,
+                  SocialForceAgent& robot) {
+  const EntityGap g = GapTo(robot, other);
+  if (g.gap > headway.range) return;
+  const double closing = robot.velocity.dot(g.direction);
+  if (closing <= 0.0) return;
+  if (other.velocity.dot(g.direction) < -headway.oncoming_speed) return;
+  const double a = headway.deceleration;
+  const double t_r = headway.reaction_time;
+  const double room = std::max(0.0, g.gap - headway.margin);
+  const double allowed = a * (std::sqrt(t_r * t_r + 2.0 * room / a) - t_r);
+  if (closing > allowed) robot.velocity -= (closing - allowed) * g.direction;
+}
+
+// The headway behind every entity (agents from num_robots on).
+void ApplyHeadway(const SocialForcePlannerOptions::Headway& headway,
+                  const std::vector<SocialForceAgent>& agents, size_t num_robots,
+                  SocialForceAgent& robot) {
+  for (size_t e = num_robots; e < agents.size(); ++e) {
+    // Only true bodies: a pedestrian's circle, a rider's or vehicle's box. The circumscribed
+    // circle of a vehicle whose heading is unknown would hold a robot 1.5 m off its flank.
+    const bool has_box = agents[e].footprint.x() > 0.0 && agents[e].footprint.y() > 0.0;
+    if (!has_box && agents[e].role != Role::kPha) continue;
+    LimitClosing(headway, agents[e], robot);
+  }
+}
+
 }  // namespace
+
+void SocialForcePlannerOptions::Headway::Validate(const char* prefix) const {
+  const std::string p(prefix);
+  auto check = [&p](double value, double lo, double hi, const char* field, const char* unit) {
+    if (!std::isfinite(value) || value < lo || value > hi) {
+      throw std::invalid_argument(p + field + ": must be in [" + FormatNumber(lo) + ", " +
+                                  FormatNumber(hi) + "] " + unit);
+    }
+  };
+  check(deceleration, 0.0, 10.0, "headway_deceleration", "m/s^2");
+  check(reaction_time, 0.0, 2.0, "headway_reaction_time", "s");
+  check(margin, 0.0, 2.0, "headway_margin", "m");
+  check(range, 0.0, 20.0, "headway_range", "m");
+  check(oncoming_speed, 0.0, 10.0, "headway_oncoming_speed", "m/s");
+}
 
 SocialForceParams SocialForcePlannerOptions::DefaultForces() {
   SocialForceParams p;
@@ -83,6 +154,7 @@ SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : opti
       options_.stall_entity_range_scale <= 0.0 || options_.stall_entity_range_scale > 1.0) {
     throw std::invalid_argument("SocialForcePlanner: stall_entity_range_scale: must be in (0, 1]");
   }
+  options_.headway.Validate("SocialForcePlanner: ");
 }
 
 PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
@@ -167,6 +239,10 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
         const double cap = model.SpeedCap(a);
         const double speed = a.velocity.norm();
         if (speed > cap) a.velocity *= cap / speed;
+        // A stalled robot edges in (the deadlock breaker) instead of keeping its headway.
+        if (options_.headway.deceleration > 0.0 && !stalled[r]) {
+          ApplyHeadway(options_.headway, agents, num_robots, a);
+        }
         a.position += dt * a.velocity;
       }
       for (size_t e = num_robots; e < agents.size(); ++e) {

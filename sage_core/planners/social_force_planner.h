@@ -29,6 +29,20 @@ struct SocialForcePlannerOptions {
   // crowd then opens for it instead of waiting at the mouth. 1 disables it.
   StallTest stall;
   double stall_entity_range_scale = 0.3;
+  // Headway: in the roll-out a robot that has not stalled closes on an entity ahead of it (one
+  // not walking towards it) no faster than it could still stop short of it if the entity stopped
+  // dead, after a reaction time of one replanning period. The social force alone follows a
+  // pedestrian into a passage at 0.6 m and runs into it when it stops in the gap. A stalled robot
+  // keeps no headway: the deadlock breaker edges it in. Deceleration 0 disables it.
+  struct Headway {
+    double deceleration = 1.0;    // m/s^2, below the base's 1.5 m/s^2 so the tracker keeps up
+    double reaction_time = 0.4;   // s: the plan a robot executes is up to one period old
+    double margin = 0.1;          // m of gap kept when stopped
+    double range = 2.0;           // m of gap beyond which entities are ignored
+    double oncoming_speed = 0.2;  // m/s: entities closing faster than this are left to the forces
+    // Throws std::invalid_argument naming the field (prefix + field: what) when out of range.
+    void Validate(const char* prefix) const;
+  } headway;
 
   static SocialForceParams DefaultForces();
 };

@@ -81,6 +81,11 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--planner orca --orca-stall-distance -1", "stall_distance"},
       {"--planner orca --orca-stall-radius 0", "stall_radius"},
       {"--planner orca --orca-stall-time-horizon inf", "stall_time_horizon"},
+      {"--planner social_force --sf-headway-deceleration -1", "headway_deceleration"},
+      {"--planner social_force --sf-headway-reaction-time nan", "headway_reaction_time"},
+      {"--planner social_force --sf-headway-margin 5", "headway_margin"},
+      {"--planner social_force --sf-headway-range inf", "headway_range"},
+      {"--planner social_force --sf-headway-oncoming-speed -0.1", "headway_oncoming_speed"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];
