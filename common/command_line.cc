@@ -48,4 +48,33 @@ CLI::Validator PositiveFinite() {
       "POSITIVE");
 }
 
+CLI::Validator ThreadCount() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string bad = "must be an integer from 0 (all cores) to " +
+                                std::to_string(kMaxThreads) + ", not " + text;
+        if (text.empty() || text.size() > 4) return bad;
+        for (char c : text) {
+          if (c < '0' || c > '9') return bad;
+        }
+        return std::stoi(text) <= kMaxThreads ? std::string() : bad;
+      },
+      "0-" + std::to_string(kMaxThreads));
+}
+
+CLI::Validator Seed() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string bad = "must be an integer in [0, 18446744073709551615], not " + text;
+        if (text.empty() || text.size() > 20) return bad;
+        for (char c : text) {
+          if (c < '0' || c > '9') return bad;
+        }
+        // 20 digits: compare with 2^64 - 1 as text (same length, so lexicographic is numeric).
+        if (text.size() == 20 && text > "18446744073709551615") return bad;
+        return {};
+      },
+      "UINT64");
+}
+
 }  // namespace sage

@@ -19,4 +19,15 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
 // PositiveNumber also rejects 0 but prints the range up to the largest double, 309 digits).
 CLI::Validator PositiveFinite();
 
+// The most CPU threads a program accepts: far above any machine it runs on, low enough that a
+// typo cannot start thousands of threads.
+inline constexpr int kMaxThreads = 256;
+
+// A check for a thread count: an integer from 0 (all cores) to kMaxThreads.
+CLI::Validator ThreadCount();
+
+// A check for a seed: a decimal integer in [0, 2^64 - 1] (CLI11 alone wraps -1 and values beyond
+// 64 bits into other seeds).
+CLI::Validator Seed();
+
 }  // namespace sage

@@ -49,13 +49,13 @@ int main(int argc, char** argv) {
                "with --merge: tables of the cells finished so far (the report says how many)");
   app.add_option("--checkpoint", checkpoint, "SAGE checkpoint (required by sage* planners)");
   app.add_option("--threads", threads, "CPU threads of the planner (0: all cores)")
+      ->check(sage::ThreadCount())
       ->capture_default_str();
   app.add_option("--data-root", data_root, "folder holding sdd/")->capture_default_str();
   app.add_flag("--progress", progress, "progress line on stderr");
   if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
-    if (threads < 0) throw std::invalid_argument("--threads: must not be negative");
     const sage::ShardSpec shard = sage::ParseShard(shard_text);
     const sage::EmbodiedSuiteConfig config = sage::LoadEmbodiedSuiteConfig(config_path);
     std::string checkpoint_sha;

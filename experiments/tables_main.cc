@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   app.add_option("--subset", overrides.subset, "windows per cell (every k-th; overrides config)");
   app.add_option("--samples", overrides.num_samples, "SAGE samples per plan (overrides config)");
   app.add_option("--checkpoint", checkpoint_overrides, "KEY=PATH: replace a table checkpoint");
-  app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)");
+  app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
+      ->check(sage::ThreadCount());
   app.add_option("--config-dir", config_dir, "folder of the table definitions");
   app.add_option("--data-root", runner_options.data_root, "dataset root (default data)");
   app.add_option("--cache-dir", runner_options.cache_dir, "window cache folder");

@@ -89,7 +89,9 @@ int Run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--episodes", episodes, "number of episodes (default 8192 train, 1024 test)")
       ->check(CLI::Range(1, 10000000));
-  app.add_option("--seed", seed, "seed of the episode stream")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the episode stream")
+      ->check(sage::Seed())
+      ->capture_default_str();
   app.add_option("--robots", robots, "robots per episode: N or a range LO-HI")
       ->capture_default_str();
   app.add_option("--entities", entities,

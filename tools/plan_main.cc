@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
   app.add_option("--scene", scene, "scene JSON (PLAN_FORMAT.md)")->required();
   app.add_option("--out", out, "plan JSON (default: standard output)");
   app.add_option("--planner-config", planner_config, "SagePlannerConfig JSON (switches, weights)");
-  app.add_option("--seed", seed, "sampling seed");
-  app.add_option("--threads", threads, "CPU threads (0: all cores)");
+  app.add_option("--seed", seed, "sampling seed")->check(sage::Seed());
+  app.add_option("--threads", threads, "CPU threads (0: all cores)")->check(sage::ThreadCount());
   app.add_option("--samples", samples, "N_samp (default 20)");
   app.add_option("--stride", stride, "sampling stride s (default 10)");
   app.add_option("--lambda", lambda, "guidance strength");

@@ -152,7 +152,8 @@ int main(int argc, char** argv) {
   app.add_option("--sf-headway-oncoming-speed", headway.oncoming_speed,
                  "Social Force headway: entities closing faster are left to the forces (m/s)")
       ->capture_default_str();
-  auto* seed_option = app.add_option("--seed", seed, "episode seed (default: the scenario's)");
+  auto* seed_option =
+      app.add_option("--seed", seed, "episode seed (default: the scenario's)")->check(sage::Seed());
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")
       ->check(sage::PositiveFinite());
   app.add_option("--entities", entity_mode, "entity motion")
@@ -168,7 +169,8 @@ int main(int argc, char** argv) {
   app.add_flag("--end-on-collision", config.end_on_collision,
                "a robot is done at its first at-fault contact (CrowdNav)");
   app.add_flag("--progress", config.progress, "progress line on stderr");
-  app.add_option("--threads", threads, "CPU threads for the planner (0: all cores)");
+  app.add_option("--threads", threads, "CPU threads for the planner (0: all cores)")
+      ->check(sage::ThreadCount());
   bool record = false, no_overlays = false, unguided = false;
   int png_every = 0;
   std::string camera = "overview";

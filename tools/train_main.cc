@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "training config JSON")->required();
   app.add_option("--out", out_dir, "run directory (checkpoint.ckpt, model.ckpt, train_log.jsonl)")
       ->required();
-  app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)");
+  app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
+      ->check(sage::ThreadCount());
   app.add_option("--data-root", data_root, "overrides data.data_root");
   app.add_option("--epochs", epochs, "overrides epochs");
   app.add_option("--stop-after-steps", stop_after, "stop (checkpointed) after this many steps");

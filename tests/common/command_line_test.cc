@@ -73,5 +73,46 @@ TEST(CommandLineTest, PositiveFiniteRejectsWhatIsNotAPositiveNumber) {
   EXPECT_DOUBLE_EQ(p.duration, 1e-3);
 }
 
+struct Checked {
+  std::optional<int> status;
+  std::string err;
+};
+
+Checked Check(const CLI::Validator& validator, const char* value) {
+  CLI::App app{"test program"};
+  std::string text;
+  app.add_option("--value", text, "value")->check(validator);
+  std::vector<const char*> args = {"sage_example", "--value", value};
+  ::testing::internal::CaptureStderr();
+  const std::optional<int> status =
+      ParseCommandLine(app, static_cast<int>(args.size()), args.data());
+  return {status, ::testing::internal::GetCapturedStderr()};
+}
+
+TEST(CommandLineTest, ThreadCountIsBounded) {
+  for (const char* good : {"0", "1", "2", "256"}) {
+    EXPECT_FALSE(Check(ThreadCount(), good).status.has_value()) << good;
+  }
+  for (const char* bad : {"-1", "257", "100000", "1.5", "two", ""}) {
+    const Checked c = Check(ThreadCount(), bad);
+    ASSERT_TRUE(c.status.has_value()) << bad;
+    EXPECT_EQ(*c.status, kExitBadInput);
+    EXPECT_NE(c.err.find("from 0 (all cores) to 256"), std::string::npos) << c.err;
+  }
+}
+
+TEST(CommandLineTest, SeedsDoNotWrap) {
+  for (const char* good : {"0", "42", "18446744073709551615"}) {
+    EXPECT_FALSE(Check(Seed(), good).status.has_value()) << good;
+  }
+  for (const char* bad :
+       {"-1", "18446744073709551616", "99999999999999999999", "1e3", "0x10", ""}) {
+    const Checked c = Check(Seed(), bad);
+    ASSERT_TRUE(c.status.has_value()) << bad;
+    EXPECT_EQ(*c.status, kExitBadInput);
+    EXPECT_NE(c.err.find("--value"), std::string::npos) << c.err;
+  }
+}
+
 }  // namespace
 }  // namespace sage
