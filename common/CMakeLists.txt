@@ -4,6 +4,7 @@ add_library(sage_common
   atomic_file.cc
   duration_text.cc
   git_revision.cc
+  input_file.cc
   hash.cc
   json_document.cc
   json_reader.cc

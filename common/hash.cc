@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/input_file.h"
+
 namespace sage {
 namespace {
 
@@ -46,6 +48,7 @@ std::string Sha256Hex(const std::string& bytes) {
 }
 
 std::string Sha256File(const std::string& path) {
+  CheckInputFile(path, kMaxDataInputBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open file for hashing");
   DigestContext context = NewSha256();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_document.h"
 #include "common/number_format.h"
 
@@ -264,11 +265,7 @@ void JsonFields::RejectUnknown() const {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseJsonDocument(buffer.str(), path);
+  return ParseJsonDocument(ReadInputFile(path), path);
 }
 
 }  // namespace sage

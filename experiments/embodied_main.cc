@@ -2,13 +2,14 @@
 // and SDD replays), one shard at a time and resumably, and merges the cells into tables.
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
+#include "common/input_file.h"
 #include "experiments/lib/embodied_aggregate.h"
 #include "experiments/lib/embodied_suite.h"
 #include "experiments/lib/shard_runner.h"
@@ -60,8 +61,10 @@ int main(int argc, char** argv) {
     const sage::EmbodiedSuiteConfig config = sage::LoadEmbodiedSuiteConfig(config_path);
     std::string checkpoint_sha;
     if (!checkpoint.empty()) {
-      if (!std::filesystem::is_regular_file(checkpoint)) {
-        throw std::invalid_argument("--checkpoint: " + checkpoint + ": no such file");
+      try {
+        sage::CheckInputFile(checkpoint, sage::kMaxDataInputBytes);
+      } catch (const sage::InputError& e) {
+        throw std::invalid_argument(std::string("--checkpoint: ") + e.what());
       }
       checkpoint_sha = sage::Sha256File(checkpoint);
     }

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_document.h"
 #include "common/json_reader.h"
 #include "harness/mujoco_handles.h"
@@ -53,11 +55,7 @@ PlanFile ParsePlanFile(const std::string& text, const std::string& source) {
 }
 
 PlanFile LoadPlanFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw HarnessError(path + ": cannot open plan file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParsePlanFile(buffer.str(), path);
+  return ParsePlanFile(ReadAs<HarnessError>([&] { return ReadInputFile(path); }), path);
 }
 
 }  // namespace sage

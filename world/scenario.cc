@@ -16,6 +16,8 @@
 #include <utility>
 
 #include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_document.h"
 #include "common/json_reader.h"
 #include "common/number_format.h"
@@ -600,12 +602,7 @@ Scenario ParseScenario(const std::string& json_text, const std::string& source) 
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open file: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ScenarioError(path + ": cannot read file");
-  return ParseScenario(text.str(), path);
+  return ParseScenario(ReadAs<ScenarioError>([&] { return ReadInputFile(path); }), path);
 }
 
 std::string ScenarioToJson(const Scenario& s) {

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "common/git_revision.h"
+#include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_document.h"
 #include "common/json_reader.h"
 #include "common/split_mix64.h"
@@ -254,11 +256,8 @@ EmbodiedSuiteConfig ParseEmbodiedSuiteConfig(const std::string& json_text,
 }
 
 EmbodiedSuiteConfig LoadEmbodiedSuiteConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw EmbodiedConfigError(path + ": cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return ParseEmbodiedSuiteConfig(s.str(), path);
+  return ParseEmbodiedSuiteConfig(ReadAs<EmbodiedConfigError>([&] { return ReadInputFile(path); }),
+                                  path);
 }
 
 std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "common/hash.h"
+#include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_reader.h"
 #include "sage_core/data/pseudo_roles.h"
 #include "sage_core/planners/sage_planner.h"
@@ -313,6 +315,7 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
 }
 
 nlohmann::json ReadTableJson(const std::string& path, const std::string& what) {
+  ReadAs<TableError>([&] { CheckInputFile(path, kMaxTextInputBytes); });
   std::ifstream in(path);
   if (!in) throw TableError(path + ": cannot open the " + what);
   try {

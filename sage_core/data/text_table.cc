@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/input_error.h"
+#include "common/input_file.h"
 #include "sage_core/data/data_error.h"
 
 namespace sage {
@@ -37,12 +39,7 @@ bool ParseFiniteNumber(std::string_view text, double* value) {
 
 TextTable::TextTable(std::string path, Separator separator)
     : path_(std::move(path)), separator_(separator) {
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) throw DataError(path_ + ": cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw DataError(path_ + ": read error");
-  text_ = buffer.str();
+  text_ = ReadAs<DataError>([&] { return ReadInputFile(path_, kMaxDataInputBytes); });
 }
 
 bool TextTable::Next() {

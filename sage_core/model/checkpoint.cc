@@ -7,6 +7,7 @@
 #include "common/git_revision.h"
 #include "common/hash.h"
 #include "common/input_error.h"
+#include "common/input_file.h"
 #include "common/json_reader.h"
 #include "sage_core/model/model_error.h"
 
@@ -108,6 +109,11 @@ void SaveCheckpoint(const std::string& path, SageModel& model, CheckpointMeta me
 namespace {
 
 LoadedCheckpoint ReadCheckpoint(const std::string& path) {
+  try {
+    CheckInputFile(path, kMaxDataInputBytes);
+  } catch (const InputError& e) {
+    Fail(path, std::string(e.what()).substr(path.size() + 2));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot open file");
   std::stringstream buffer;

@@ -64,10 +64,10 @@ TEST(MalformedRows, EthUcyIdMustBeIntegralAndFramesOnTheGrid) {
 
 TEST(MalformedRows, MissingFileNamesTheFile) {
   const std::string path = "/nonexistent/sage/biwi_eth.txt";
-  EXPECT_EQ(DataErrorMessage([&] { ReadEthUcyRows(path); }), path + ": cannot open file");
-  EXPECT_EQ(DataErrorMessage([&] { ReadSddRows(path); }), path + ": cannot open file");
-  EXPECT_EQ(DataErrorMessage([&] { SddBoxSizes::Load(path); }), path + ": cannot open file");
-  EXPECT_EQ(DataErrorMessage([&] { ReadSddIndex(path); }), path + ": cannot open file");
+  EXPECT_EQ(DataErrorMessage([&] { ReadEthUcyRows(path); }), path + ": cannot open file: no such file");
+  EXPECT_EQ(DataErrorMessage([&] { ReadSddRows(path); }), path + ": cannot open file: no such file");
+  EXPECT_EQ(DataErrorMessage([&] { SddBoxSizes::Load(path); }), path + ": cannot open file: no such file");
+  EXPECT_EQ(DataErrorMessage([&] { ReadSddIndex(path); }), path + ": cannot open file: no such file");
 }
 
 TEST(MalformedRows, SddMissingColumnNonNumberAndUnknownLabel) {

@@ -102,6 +102,34 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
   EXPECT_EQ(json::parse(ReadFile(dir + "/end/summary.json"))["config"]["end_on_collision"], true);
 }
 
+TEST(CliTest, InputsThatAreNotRegularFilesGiveOneLineErrorsAtOnce) {
+  // A named pipe blocked the reader forever and /dev/zero was read until memory ran out; now
+  // each is refused before it is opened. `timeout` turns a regression into a failure, not a hang.
+  const std::string dir = TempDir("not_regular");
+  const std::string pipe = dir + "/scenario.json";
+  ASSERT_EQ(std::system(("mkfifo '" + pipe + "'").c_str()), 0);
+  const std::string good = Write(dir, "good.json", BaseScenario().dump());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--scenario '" + pipe + "'", "named pipe"},
+      {"--scenario /dev/zero", "device"},
+      {"--scenario '" + good + "' --plan-file '" + pipe + "'", "named pipe"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const auto& [args, what] = cases[i];
+    SCOPED_TRACE(args);
+    const std::string out = dir + "/out_" + std::to_string(i);
+    const std::string command = std::string("timeout 60 " SAGE_BINARY_DIR "/tools/sage_run ") +
+                                args + " --out '" + out + "' > /dev/null 2> '" + dir + "/err.txt'";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2);
+    const std::string err = ReadFile(dir + "/err.txt");
+    EXPECT_EQ(err.find('\n'), err.size() - 1) << "not one line: " << err;
+    EXPECT_NE(err.find(what), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(out + "/summary.json"));
+  }
+}
+
 TEST(CliTest, MalformedScenariosGiveOneLineErrors) {
   const std::string dir = TempDir("bad");
   struct Case {
