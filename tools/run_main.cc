@@ -209,6 +209,8 @@ int main(int argc, char** argv) {
   try {
     sage::ConfigureRuntime(threads);
     const sage::Scenario scenario = sage::LoadScenario(scenario_path);
+    // Bounded so that a typo cannot run for days: 20 kHz physics is 40 times the default.
+    if (!(physics_hz <= 20000.0)) throw sage::HarnessError("--physics-hz: must be at most 20000");
     if (physics_hz <= 0 || control_hz <= 0 || std::fmod(physics_hz, control_hz) > 1e-9) {
       throw sage::HarnessError("--physics-hz must be a positive multiple of --control-hz");
     }

@@ -13,6 +13,11 @@
 
 namespace sage {
 
+// Limits of the sampling settings (the constructors refuse values outside them): far above the
+// paper's 20 samples and stride 10, low enough that a typo cannot exhaust memory.
+inline constexpr int kMaxPlanSamples = 1024;
+inline constexpr int kMaxPlanStride = 1000;
+
 struct SagePlannerConfig {
   std::string checkpoint;         // path of a SAGE checkpoint
   bool guided = true;             // Phase 3 guidance at every reverse step

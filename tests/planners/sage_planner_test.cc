@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "sage_core/guidance/energy_context.h"
+#include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
 #include "tests/model/model_test_util.h"
 
@@ -73,6 +75,26 @@ TEST(SagePlannerTest, DeterministicPerSeedAndFixedSeedModeIgnoresTheCallSeed) {
   config.fixed_seed = 1;
   SagePlanner fixed = SmallPlanner(config);
   EXPECT_EQ(fixed.Plan(o, 999).robot_samples, a.robot_samples);
+}
+
+TEST(SagePlannerTest, BadSamplingSettingsAreRefusedWhenThePlannerIsMade) {
+  // Before, zero samples or stride failed the episode at its first plan (exit 3, not 2).
+  const auto error = [](int samples, int stride) -> std::string {
+    SagePlannerConfig config;
+    config.num_samples = samples;
+    config.stride = stride;
+    try {
+      SmallPlanner(config);
+    } catch (const ModelError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error(0, 10).find("num_samples: must be in [1, 1024], not 0"), std::string::npos);
+  EXPECT_NE(error(1025, 10).find("num_samples"), std::string::npos);
+  EXPECT_NE(error(20, 0).find("stride: must be in [1, 1000], not 0"), std::string::npos);
+  EXPECT_NE(error(20, -3).find("stride"), std::string::npos);
+  EXPECT_EQ(error(1, 1), "");
 }
 
 TEST(SagePlannerTest, ConfigReadsEverySwitchAndRejectsUnknownFields) {
