@@ -225,7 +225,14 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<sage::Planner> planner;
     if (!plan_file.empty()) {
-      planner = std::make_unique<sage::FixedPlanPlanner>(sage::LoadPlanFile(plan_file), plan_file);
+      sage::PlanFile plan = sage::LoadPlanFile(plan_file);
+      // A plan for another team is bad input (exit 2), found before the episode starts.
+      if (plan.robots.size() != scenario.robots.size()) {
+        throw sage::HarnessError(plan_file + ": robots: the plan has " +
+                                 std::to_string(plan.robots.size()) + " robots, the scenario " +
+                                 std::to_string(scenario.robots.size()));
+      }
+      planner = std::make_unique<sage::FixedPlanPlanner>(std::move(plan), plan_file);
       config.open_loop = true;
       config.provenance["plan_file"] = plan_file;
       config.provenance["plan_file_sha256"] = sage::Sha256File(plan_file);

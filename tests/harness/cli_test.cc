@@ -228,12 +228,15 @@ TEST(CliTest, MalformedPlanFilesGiveOneLineErrors) {
   not_finite.replace(not_finite.find("[1.0,0.0]"), 9, "[1e999,0.0]");
   json no_robots = SharpTurnPlan();
   no_robots.erase("robots");
+  json two_robots = SharpTurnPlan();  // the scenario has one robot
+  two_robots["robots"].push_back(two_robots["robots"][0]);
   const std::vector<Case> cases = {
       {"syntax", "syntax", "{\"robots\": ["},
       {"short", "robots[0].velocities", short_plan.dump()},
       {"wrong_type", "robots[0].velocities[3]", wrong_type.dump()},
       {"not_finite", "robots[0].velocities[0][0]", not_finite},
       {"no_robots", "robots", no_robots.dump()},
+      {"other_team", "robots: the plan has 2 robots, the scenario 1", two_robots.dump()},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -241,6 +244,7 @@ TEST(CliTest, MalformedPlanFilesGiveOneLineErrors) {
     const RunResult r =
         RunCli("--scenario " + scenario + " --plan-file " + plan + " --out " + dir + "/o", dir);
     ExpectBadInput(r, plan, c.field);
+    EXPECT_FALSE(std::filesystem::exists(dir + "/o/summary.json"));
   }
 }
 
