@@ -18,6 +18,15 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+// A non-empty run of at most `max_digits` decimal digits (no sign, point or exponent).
+bool IsDigits(const std::string& text, size_t max_digits) {
+  if (text.empty() || text.size() > max_digits) return false;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -53,11 +62,7 @@ CLI::Validator ThreadCount() {
       [](std::string& text) -> std::string {
         const std::string bad = "must be an integer from 0 (all cores) to " +
                                 std::to_string(kMaxThreads) + ", not " + text;
-        if (text.empty() || text.size() > 4) return bad;
-        for (char c : text) {
-          if (c < '0' || c > '9') return bad;
-        }
-        return std::stoi(text) <= kMaxThreads ? std::string() : bad;
+        return IsDigits(text, 4) && std::stoi(text) <= kMaxThreads ? std::string() : bad;
       },
       "0-" + std::to_string(kMaxThreads));
 }
@@ -66,10 +71,7 @@ CLI::Validator Seed() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         const std::string bad = "must be an integer in [0, 18446744073709551615], not " + text;
-        if (text.empty() || text.size() > 20) return bad;
-        for (char c : text) {
-          if (c < '0' || c > '9') return bad;
-        }
+        if (!IsDigits(text, 20)) return bad;
         // 20 digits: compare with 2^64 - 1 as text (same length, so lexicographic is numeric).
         if (text.size() == 20 && text > "18446744073709551615") return bad;
         return {};

@@ -9,7 +9,6 @@
 #include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
-#include "common/input_file.h"
 #include "experiments/lib/embodied_aggregate.h"
 #include "experiments/lib/embodied_suite.h"
 #include "experiments/lib/shard_runner.h"
@@ -62,11 +61,10 @@ int main(int argc, char** argv) {
     std::string checkpoint_sha;
     if (!checkpoint.empty()) {
       try {
-        sage::CheckInputFile(checkpoint, sage::kMaxDataInputBytes);
+        checkpoint_sha = sage::Sha256File(checkpoint);  // checks that it is a regular file
       } catch (const sage::InputError& e) {
         throw std::invalid_argument(std::string("--checkpoint: ") + e.what());
       }
-      checkpoint_sha = sage::Sha256File(checkpoint);
     }
     const std::vector<sage::TableCell> cells = sage::EmbodiedCells(config, checkpoint_sha);
     if (!merge) {

@@ -12,6 +12,20 @@
 namespace sage {
 namespace {
 
+// The sampling settings are checked when the planner is made, so that bad values are bad input
+// (exit 2) and not an episode that fails at its first plan.
+void ValidateSampling(const SagePlannerConfig& config) {
+  if (config.num_samples < 1 || config.num_samples > kMaxPlanSamples) {
+    throw ModelError("SAGE planner: num_samples: must be in [1, " +
+                     std::to_string(kMaxPlanSamples) + "], not " +
+                     std::to_string(config.num_samples));
+  }
+  if (config.stride < 1 || config.stride > kMaxPlanStride) {
+    throw ModelError("SAGE planner: stride: must be in [1, " + std::to_string(kMaxPlanStride) +
+                     "], not " + std::to_string(config.stride));
+  }
+}
+
 void ReadWeights(JsonFields& f, EnergyWeights& w) {
   f.Double("w_col", w.w_col, 0.0, 1e6);
   f.Double("w_soc", w.w_soc, 0.0, 1e6);
@@ -111,24 +125,6 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.RejectUnknown();
   return c;
 }
-
-namespace {
-
-// The sampling settings are checked when the planner is made, so that bad values are bad input
-// (exit 2) and not an episode that fails at its first plan.
-void ValidateSampling(const SagePlannerConfig& config) {
-  if (config.num_samples < 1 || config.num_samples > kMaxPlanSamples) {
-    throw ModelError("SAGE planner: num_samples: must be in [1, " +
-                     std::to_string(kMaxPlanSamples) + "], not " +
-                     std::to_string(config.num_samples));
-  }
-  if (config.stride < 1 || config.stride > kMaxPlanStride) {
-    throw ModelError("SAGE planner: stride: must be in [1, " + std::to_string(kMaxPlanStride) +
-                     "], not " + std::to_string(config.stride));
-  }
-}
-
-}  // namespace
 
 SagePlanner::SagePlanner(SagePlannerConfig config) : config_(std::move(config)) {
   if (config_.checkpoint.empty()) throw ModelError("SAGE planner: no checkpoint given");
