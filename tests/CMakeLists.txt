@@ -30,7 +30,7 @@ sage_add_test_suite(sim sage_core_sim sage_core_planners sage_controllers)
 sage_add_test_suite(planners sage_core_planners sage_controllers)
 sage_add_test_suite(guidance sage_core_guidance sage_core_metrics)
 sage_add_test_suite(model sage_core_model)
-sage_add_test_suite(harness sage_harness sage_core_planners PNG::PNG)
+sage_add_test_suite(harness sage_harness sage_core_planners sage_core_sim PNG::PNG)
 sage_add_test_suite(recording sage_harness_recording sage_mjcf)
 sage_add_test_suite(experiments sage_experiments)
 

@@ -35,10 +35,12 @@ std::vector<sage::SceneWindow> SimWindows(const sage::DataConfig& c, std::string
   episodes.min_robots = c.min_robots;
   episodes.max_robots = c.max_robots;
   episodes.entities = c.entities;
+  episodes.steps = c.episode_steps;
   sage::ValidateEpisodeGeneratorConfig(episodes);
   const sage::EpisodeGenerator generator(episodes);
   sage::ScenarioWindowOptions options;
   options.stride = c.window_stride;
+  options.first_step = c.window_first_step;
   options.max_entities = c.window_max_entities;
   std::vector<sage::SceneWindow> windows;
   for (int i = 0; i < c.episodes; ++i) {
@@ -51,7 +53,9 @@ std::vector<sage::SceneWindow> SimWindows(const sage::DataConfig& c, std::string
   description = "sim/" + c.episode_set + "/" + c.episode_split + " episodes 0.." +
                 std::to_string(c.episodes - 1) + " seed " + std::to_string(c.episode_seed) +
                 " robots " + std::to_string(c.min_robots) + ".." + std::to_string(c.max_robots) +
-                " entities " + std::to_string(c.entities);
+                " entities " + std::to_string(c.entities) + ", " + std::to_string(c.episode_steps) +
+                " steps, windows from step " + std::to_string(c.window_first_step) + " every " +
+                std::to_string(c.window_stride);
   return windows;
 }
 #endif

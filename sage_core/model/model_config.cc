@@ -15,7 +15,8 @@ nlohmann::json ToJson(const ModelConfig& c) {
                   {"embed_dim", c.encoder.embed_dim},
                   {"goal_dim", c.encoder.goal_dim},
                   {"homogeneous", c.encoder.homogeneous},
-                  {"r2r_edges", c.encoder.r2r_edges}};
+                  {"r2r_edges", c.encoder.r2r_edges},
+                  {"goal_input", c.encoder.goal_input}};
   j["denoiser"] = {{"d", c.denoiser.d},
                    {"heads", c.denoiser.heads},
                    {"layers", c.denoiser.layers},
@@ -52,6 +53,7 @@ ModelConfig ModelConfigFromJson(const nlohmann::json& json, const std::string& w
     f.Int("goal_dim", c.encoder.goal_dim, 1, 4096);
     f.Bool("homogeneous", c.encoder.homogeneous);
     f.Bool("r2r_edges", c.encoder.r2r_edges);
+    f.String("goal_input", c.encoder.goal_input);
     f.RejectUnknown();
   }
   if (const auto& e = root.Object("denoiser"); !e.is_null()) {
@@ -99,6 +101,9 @@ void ValidateModelConfig(const ModelConfig& c, const std::string& what) {
     throw ModelError(what + ": " + field + ": " + problem);
   };
   if (c.encoder.d % c.encoder.heads != 0) fail("encoder.d", "must be divisible by encoder.heads");
+  if (c.encoder.goal_input != "final" && c.encoder.goal_input != "local") {
+    fail("encoder.goal_input", "is '" + c.encoder.goal_input + "', must be final or local");
+  }
   if (c.denoiser.d % c.denoiser.heads != 0) {
     fail("denoiser.d", "must be divisible by denoiser.heads");
   }

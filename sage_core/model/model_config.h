@@ -19,6 +19,12 @@ struct EncoderConfig {
   int goal_dim = 32;         // MLP_goal width
   bool homogeneous = false;  // ablation: one shared relation type, no role embedding
   bool r2r_edges = true;     // variant switch: robot-robot edges (with self-loops)
+  // The goal g of MLP_goal(g - p^0) and of J_goal: "final" (the paper's, the robot's assigned
+  // goal) or "local" (RobotObservation::local_goal, the route point one horizon ahead that the
+  // harness and the simulated training windows give; the final goal where there is none, as in
+  // recorded data). A goal 15 m away says little about the next 4.8 s; the local one is where
+  // the robot should be at their end. Checkpoints without the field were trained on "final".
+  std::string goal_input = "final";
 };
 
 // Phase 2 denoiser: four pre-LN layers of temporal, agent-wise and cross attention + FFN.

@@ -33,6 +33,7 @@ void CheckScene(const SceneSource& s) {
     Require(Finite(r.velocity), s, name + ".velocity is not finite");
     Require(std::isfinite(r.heading), s, name + ".heading is not finite");
     Require(Finite(r.goal), s, name + ".goal is not finite");
+    Require(!r.local_goal || Finite(*r.local_goal), s, name + ".local_goal is not finite");
     Require(Finite(r.geometry) && r.geometry.minCoeff() >= 0.0, s,
             name + ".geometry must be finite and non-negative");
   }
@@ -132,7 +133,8 @@ SceneBatch Build(const std::vector<SceneSource>& sources, const ModelConfig& con
       const RobotObservation& r = o.robots[j];
       const Eigen::Vector2d p = frame(r.position);
       const Eigen::Vector2d v = rot * r.velocity;
-      const Eigen::Vector2d g = frame(r.goal);
+      const Eigen::Vector2d g =
+          frame(config.encoder.goal_input == "local" ? r.LocalOrFinalGoal() : r.goal);
       float* st = &robot_state[(b * R + j) * 4];
       st[0] = p.x() * ps;
       st[1] = p.y() * ps;

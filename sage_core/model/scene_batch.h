@@ -28,7 +28,7 @@ struct SceneBatch {
   // the robots' mean current position, world axes, no rotation); velocities / velocity_scale;
   // geometry (length, width) / geometry_scale.
   torch::Tensor robot_state;      // [B, R, 4] x, y, vx, vy
-  torch::Tensor robot_goal;       // [B, R, 2] (g - p0) / position_scale
+  torch::Tensor robot_goal;       // [B, R, 2] (g - p0) / position_scale, g by encoder.goal_input
   torch::Tensor robot_geometry;   // [B, R, 2]
   torch::Tensor robot_mask;       // [B, R] bool
   torch::Tensor entity_history;   // [B, E, 8, kHistoryFeatures]

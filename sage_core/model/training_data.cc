@@ -34,7 +34,9 @@ nlohmann::json ToJson(const DataConfig& c) {
           {"min_robots", c.min_robots},
           {"max_robots", c.max_robots},
           {"entities", c.entities},
+          {"episode_steps", c.episode_steps},
           {"window_stride", c.window_stride},
+          {"window_first_step", c.window_first_step},
           {"window_max_entities", c.window_max_entities},
           {"keep_fraction", c.keep_fraction},
           {"max_windows", c.max_windows},
@@ -66,7 +68,9 @@ DataConfig DataConfigFromJson(const nlohmann::json& json, const std::string& wha
   f.Int("min_robots", c.min_robots, 1, 1000);
   f.Int("max_robots", c.max_robots, 1, 1000);
   f.Int("entities", c.entities, 0, 10000);
+  f.Int("episode_steps", c.episode_steps, 20, 100000);
   f.Int("window_stride", c.window_stride, 1, 10000);
+  f.Int("window_first_step", c.window_first_step, 0, 7);
   f.Int("window_max_entities", c.window_max_entities, 0, 10000);
   f.Double("keep_fraction", c.keep_fraction, 1e-9, 1.0);
   f.Int64("max_windows", c.max_windows, 0, INT64_MAX);

@@ -40,7 +40,9 @@ struct DataConfig {
   int min_robots = 3;
   int max_robots = 3;
   int entities = 50;
+  int episode_steps = 20;  // recorded points per episode at 0.4 s
   int window_stride = 1;
+  int window_first_step = 7;  // ScenarioWindowOptions::first_step: 0 adds standing starts
   int window_max_entities = 50;
 
   // Subsampling: keep_fraction of the windows (then at most max_windows), chosen by a shuffle

@@ -79,6 +79,10 @@ std::vector<SceneWindow> ScenarioWindows(const Scenario& scenario,
                                          const ScenarioWindowOptions& options) {
   const std::string where = "scenario '" + scenario.name + "'";
   if (options.stride < 1) throw ScenarioError(where + ": window stride must be >= 1");
+  if (options.first_step < 0 || options.first_step > kObsSteps - 1) {
+    throw ScenarioError(where + ": window first step must be in [0, " +
+                        std::to_string(kObsSteps - 1) + "]");
+  }
   if (scenario.robots.empty()) return {};
 
   std::vector<GridSampler> robot_samplers;
@@ -106,7 +110,7 @@ std::vector<SceneWindow> ScenarioWindows(const Scenario& scenario,
   // same function, so that a model is trained on the goals it will see.
   const std::vector<Route> routes = ScenarioRoutes(scenario, layout);
   std::vector<SceneWindow> windows;
-  for (long k0 = kObsSteps - 1; k0 + kPredSteps <= last; k0 += options.stride) {
+  for (long k0 = options.first_step; k0 + kPredSteps <= last; k0 += options.stride) {
     SceneWindow w;
     w.source = "sim/" + scenario.name;
     w.frame = k0 * kStepDt;
@@ -129,8 +133,10 @@ std::vector<SceneWindow> ScenarioWindows(const Scenario& scenario,
                                 &layout, RouteClearance());
       if (ro.valid[kObsSteps - 2]) {
         ro.velocity = (ro.history[kObsSteps - 1] - ro.history[kObsSteps - 2]) / kStepDt;
+        ro.heading = std::atan2(ro.velocity.y(), ro.velocity.x() + 1e-6);
+      } else {
+        ro.heading = scenario.robots[r].yaw;  // standing at its start, facing its start yaw
       }
-      ro.heading = std::atan2(ro.velocity.y(), ro.velocity.x() + 1e-6);
       FuturePositions future;
       for (int t = 0; t < kPredSteps; ++t) {
         const auto p = s.At(k0 + 1 + t);

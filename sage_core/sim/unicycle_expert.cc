@@ -37,7 +37,7 @@ UnicycleCommand ProjectToUnicycle(UnicycleState& state, const Eigen::Vector2d& d
 
   // Forward speed: the desired velocity's component along the heading, within the acceleration
   // bounds; a moving robot never stops short of its goal (no zero chords, no turning in place).
-  const double lowest = std::max(params.min_speed, state.speed - params.decel * h);
+  const double lowest = std::max(params.min_speed, state.speed - params.safety * params.decel * h);
   double v = desired_speed * std::max(std::cos(error), 0.0);
   v = std::min(v, state.speed + params.accel * h);
   v = std::clamp(v, std::min(lowest, speed_cap), speed_cap);
@@ -50,8 +50,20 @@ UnicycleCommand ProjectToUnicycle(UnicycleState& state, const Eigen::Vector2d& d
   }
   // ... and turn no faster than the remaining lateral budget allows. omega = -omega_prev is in
   // both ranges, so the intersection is never empty.
+  // The yaw rate changes within the angular acceleration limit; where that and the lateral
+  // budget disagree (rare: the speed was already lowered for the turn), the lateral budget wins,
+  // because the recorded futures must satisfy SPEC section 3 exactly.
   const double allowed = v > lateral_cap ? std::asin(lateral_cap / v) : kHalfPi;
-  omega = std::clamp(omega, -2.0 * allowed / h - state.omega, 2.0 * allowed / h - state.omega);
+  const double lateral_lo = -2.0 * allowed / h - state.omega;
+  const double lateral_hi = 2.0 * allowed / h - state.omega;
+  const double turn_step = params.safety * params.angular_accel * h;
+  const double accel_lo = state.omega - turn_step;
+  const double accel_hi = state.omega + turn_step;
+  if (std::max(lateral_lo, accel_lo) <= std::min(lateral_hi, accel_hi)) {
+    omega = std::clamp(omega, std::max(lateral_lo, accel_lo), std::min(lateral_hi, accel_hi));
+  } else {
+    omega = std::clamp(omega, lateral_lo, lateral_hi);
+  }
   omega = std::clamp(omega, -omega_cap, omega_cap);
   return {v, omega};
 }

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "world/scenario.h"
+
 namespace sage {
 
 // Every decision period the social force proposes a velocity; the projection turns it into a
@@ -15,16 +17,20 @@ namespace sage {
 //  * the measured lateral velocity is |v_chord| sin(heading change) <= v sin(...), so the
 //    speed is lowered before a sharp turn and the turn is limited at speed;
 //  * a moving robot never goes below min_speed (no turning in place: a zero chord has no
-//    heading), and stops for good once within arrive_radius of its goal.
+//    heading), and stops for good once within arrive_radius of its goal;
+//  * speed and yaw-rate changes stay within the robot model's acceleration limits (the ones the
+//    harness's tracker enforces), so the futures a model learns are ones the robot can drive.
 struct UnicycleExpertParams {
-  double period = 0.4;         // decision period = the recording step (s)
-  double heading_time = 1.0;   // the heading error is corrected at error / heading_time (s)
-  double v_max = 3.0;          // speed limit (m/s)
-  double omega_max = 1.2;      // yaw-rate limit (rad/s)
-  double v_lat_max = 0.15;     // lateral-velocity limit of SPEC section 3 (m/s)
-  double safety = 0.9;         // keep within this fraction of each limit
-  double accel = 1.0;          // speed increase per second (m/s^2)
-  double decel = 2.0;          // speed decrease per second (m/s^2)
+  double period = 0.4;        // decision period = the recording step (s)
+  double heading_time = 1.0;  // the heading error is corrected at error / heading_time (s)
+  double v_max = 3.0;         // speed limit (m/s)
+  double omega_max = 1.2;     // yaw-rate limit (rad/s)
+  double v_lat_max = 0.15;    // lateral-velocity limit of SPEC section 3 (m/s)
+  double safety = 0.9;        // keep within this fraction of each limit
+  double accel = 1.0;         // speed increase per second (m/s^2), a comfortable start
+  // Speed decrease and yaw-rate change per second (m/s^2, rad/s^2), within `safety` of each.
+  double decel = RobotModelSpec{}.linear_acceleration_max;
+  double angular_accel = RobotModelSpec{}.angular_acceleration_max;
   double min_speed = 0.1;      // while not arrived (m/s)
   double arrive_radius = 0.2;  // stop for good within this distance of the goal (m)
 };

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model_test_util.h"
+#include "sage_core/model/model_config.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
 
@@ -27,6 +28,7 @@ class CheckpointTest : public ::testing::Test {
     torch::manual_seed(31);
     ModelConfig c = SmallConfig();
     c.norm.velocity_scale = 0.73;
+    c.encoder.goal_input = "local";
     model_ = SageModel(c);
     SyntheticOptions options;
     options.num_windows = 3;
@@ -82,9 +84,24 @@ TEST_F(CheckpointTest, RoundTripReproducesOutputsExactly) {
   EXPECT_EQ(loaded.meta.parameter_count, model_->ParameterCount());
   EXPECT_FALSE(loaded.meta.git_revision.empty());
   EXPECT_DOUBLE_EQ(loaded.config.norm.velocity_scale, 0.73);
+  EXPECT_EQ(loaded.config.encoder.goal_input, "local");
   EXPECT_TRUE(torch::equal(Loss(model_), Loss(loaded.model)));
   for (const auto& p : model_->named_parameters()) {
     EXPECT_TRUE(torch::equal(p.value(), loaded.model->named_parameters()[p.key()])) << p.key();
+  }
+}
+
+TEST(ModelConfigTest, GoalInputDefaultsToFinalAndRejectsOtherValues) {
+  // Checkpoints written before the field existed were trained on the final goal.
+  EXPECT_EQ(ModelConfigFromJson(nlohmann::json::object(), "old.ckpt").encoder.goal_input, "final");
+  EXPECT_EQ(ModelConfigFromJson({{"encoder", {{"goal_input", "local"}}}}, "c").encoder.goal_input,
+            "local");
+  try {
+    ModelConfigFromJson({{"encoder", {{"goal_input", "far"}}}}, "c.json");
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "c.json: encoder.goal_input: is 'far', must be final or local");
   }
 }
 

@@ -106,6 +106,31 @@ TEST(SceneBatchTest, PaddingIsMaskedAndRotationTurnsVelocities) {
   EXPECT_NEAR(batch.target[1][0][0][1].item<float>(), 1.0f / config.norm.velocity_scale, 1e-6);
 }
 
+TEST(SceneBatchTest, GoalInputLocalConditionsOnTheLocalGoalWhereThereIsOne) {
+  ModelConfig config;
+  config.norm.position_scale = 2.0;
+  SceneWindow w = HandWindow();
+  w.observation.robots[0].local_goal = Eigen::Vector2d(1.0, 3.0);  // robot 0 at (0, 1)
+  SceneBatchOptions options;
+  options.with_energy = true;
+  const SceneBatch final_goal = BuildSceneBatch({&w}, config, options);
+  config.encoder.goal_input = "local";
+  const SceneBatch local_goal = BuildSceneBatch({&w}, config, options);
+  // Final: (4.8, 0) / 2 for both robots. Local: robot 0's offset (1, 2) / 2; robot 1 has no
+  // local goal and keeps its final one.
+  EXPECT_FLOAT_EQ(final_goal.robot_goal[0][0][0].item<float>(), 2.4f);
+  EXPECT_FLOAT_EQ(local_goal.robot_goal[0][0][0].item<float>(), 0.5f);
+  EXPECT_FLOAT_EQ(local_goal.robot_goal[0][0][1].item<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(local_goal.robot_goal[0][1][0].item<float>(), 2.4f);
+  // J_goal's target follows: the local goal (1, 3) in the scene frame centred on (1, 1).
+  EXPECT_FLOAT_EQ(final_goal.energy.robot_goal[0][0][0].item<float>(), 3.8f);
+  EXPECT_FLOAT_EQ(local_goal.energy.robot_goal[0][0][0].item<float>(), 0.0f);
+  EXPECT_FLOAT_EQ(local_goal.energy.robot_goal[0][0][1].item<float>(), 2.0f);
+
+  w.observation.robots[0].local_goal->y() = std::nan("");
+  EXPECT_THROW(BuildSceneBatch({&w}, config), ModelError);
+}
+
 TEST(SceneBatchTest, RejectsNonFiniteInputWithOneLineError) {
   ModelConfig config;
   SceneWindow w = HandWindow();

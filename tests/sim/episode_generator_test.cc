@@ -167,6 +167,26 @@ TEST(EpisodeGenerator, ExpertFuturesAreKinematicallyFeasible) {
               << counts.max_speed << ", lateral " << counts.max_lateral << ", yaw rate "
               << counts.max_yaw_rate;
           steps_checked += counts.steps;
+          // The robot model's acceleration limits (the tracker's) hold between the recorded
+          // chords too: speed changes within linear_acceleration_max, chord yaw rates (the mean
+          // of two commands) within angular_acceleration_max. The 0.05 allows for the chord of
+          // an arc being slightly shorter than the arc.
+          const RobotModelSpec limits;
+          double previous_yaw_rate = 0.0;
+          for (size_t t = 1; t < v.size(); ++t) {
+            const double dv = (v[t].norm() - v[t - 1].norm()) / kStepDt;
+            EXPECT_LE(std::abs(dv), limits.linear_acceleration_max + 0.05)
+                << s.name << " t0 " << w.observation.time << " robot " << r << " step " << t;
+            const double yaw_rate =
+                WrapAngle(std::atan2(v[t].y(), v[t].x()) - std::atan2(v[t - 1].y(), v[t - 1].x())) /
+                kStepDt;
+            if (t >= 2) {
+              EXPECT_LE(std::abs(yaw_rate - previous_yaw_rate) / kStepDt,
+                        limits.angular_acceleration_max + 0.05)
+                  << s.name << " t0 " << w.observation.time << " robot " << r << " step " << t;
+            }
+            previous_yaw_rate = yaw_rate;
+          }
           if (!v.empty()) {
             // omega^1 is not charged by the convention; the expert keeps it within limits too.
             const double theta1 = std::atan2(v[0].y(), v[0].x() + kHeadingEpsilon);

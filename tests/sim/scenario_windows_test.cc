@@ -175,3 +175,40 @@ TEST(ScenarioWindows, IdenticalFromMemoryAndFromTheScenarioFile) {
 
 }  // namespace
 }  // namespace sage
+
+namespace sage {
+namespace {
+
+// Windows from step 0 are what a planner sees at the harness's first planning instants: the
+// robots stand at their starts, facing their start yaw, with no history yet.
+TEST(ScenarioWindows, EarlyWindowsHaveMaskedHistoriesLikeTheHarnessStart) {
+  EpisodeGeneratorConfig config;
+  config.seed = 3;
+  const Scenario s = EpisodeGenerator(config).Generate(1);  // 20 recorded steps
+  ScenarioWindowOptions options;
+  EXPECT_EQ(ScenarioWindows(s, options).size(), 1u);  // t0 = 2.8 s only
+  options.first_step = 0;
+  const std::vector<SceneWindow> windows = ScenarioWindows(s, options);
+  ASSERT_EQ(windows.size(), 8u);  // t0 = 0, 0.4, ..., 2.8 s
+  const SceneWindow& start = windows[0];
+  EXPECT_DOUBLE_EQ(start.observation.time, 0.0);
+  for (size_t r = 0; r < s.robots.size(); ++r) {
+    const RobotObservation& robot = start.observation.robots[r];
+    EXPECT_EQ(robot.position, s.robots[r].start);
+    EXPECT_EQ(robot.velocity, Eigen::Vector2d::Zero());
+    EXPECT_DOUBLE_EQ(robot.heading, s.robots[r].yaw);
+    for (int i = 0; i < kObsSteps; ++i) {
+      EXPECT_EQ(robot.valid[i], i == kObsSteps - 1) << i;
+      EXPECT_EQ(robot.history[i], s.robots[r].start) << i;
+    }
+    EXPECT_TRUE(robot.local_goal.has_value());
+  }
+  // The last of them is the default window, bit for bit.
+  options.first_step = kObsSteps - 1;
+  EXPECT_EQ(Serialise({windows.back()}), Serialise(ScenarioWindows(s, options)));
+  options.first_step = kObsSteps;
+  EXPECT_THROW(ScenarioWindows(s, options), ScenarioError);
+}
+
+}  // namespace
+}  // namespace sage
