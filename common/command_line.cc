@@ -27,6 +27,23 @@ bool IsDigits(const std::string& text, size_t max_digits) {
   return true;
 }
 
+CLI::Validator FiniteAbove(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        std::istringstream in(text);
+        double value = 0.0;
+        in >> value;
+        if (in.fail() || !in.eof() || !std::isfinite(value) || value < 0.0 ||
+            (value == 0.0 && !allow_zero)) {
+          return std::string(allow_zero ? "must be a non-negative number, not "
+                                        : "must be a positive number, not ") +
+                 text;
+        }
+        return {};
+      },
+      allow_zero ? "NON-NEGATIVE" : "POSITIVE");
+}
+
 }  // namespace
 
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -43,19 +60,8 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
   return std::nullopt;
 }
 
-CLI::Validator PositiveFinite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::istringstream in(text);
-        double value = 0.0;
-        in >> value;
-        if (in.fail() || !in.eof() || !std::isfinite(value) || value <= 0.0) {
-          return "must be a positive number, not " + text;
-        }
-        return {};
-      },
-      "POSITIVE");
-}
+CLI::Validator PositiveFinite() { return FiniteAbove(false); }
+CLI::Validator NonNegativeFinite() { return FiniteAbove(true); }
 
 CLI::Validator ThreadCount() {
   return CLI::Validator(

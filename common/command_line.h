@@ -18,6 +18,8 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
 // A check for a finite number > 0 whose error reads "must be a positive number" (CLI11's own
 // PositiveNumber also rejects 0 but prints the range up to the largest double, 309 digits).
 CLI::Validator PositiveFinite();
+// The same for a finite number >= 0 ("must be a non-negative number").
+CLI::Validator NonNegativeFinite();
 
 // The most CPU threads a program accepts: far above any machine it runs on, low enough that a
 // typo cannot start thousands of threads.

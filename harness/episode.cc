@@ -177,12 +177,22 @@ void EpisodeRunner::Setup() {
 
 void EpisodeRunner::Replan(double t) {
   Observation observation = observer_->Build(t, poses_);
+  if (has_plan_) {
+    for (size_t j = 0; j < poses_.size(); ++j) {
+      const ReferenceTrajectory& executing = trackers_[j].plan();
+      for (int k = 1; k <= kPredSteps; ++k) {
+        observation.robots[j].current_plan.push_back(
+            executing.Sample(t + k * kStepDt).pose.position);
+      }
+    }
+  }
   // A robot that is done stays where it is: the planners plan it standing, so that the others
   // plan around an obstacle rather than a robot they expect to move on.
   for (size_t j = 0; j < done_.size(); ++j) {
     if (done_[j] == DoneReason::kNotDone) continue;
     observation.robots[j].goal = observation.robots[j].position;
     observation.robots[j].local_goal = observation.robots[j].position;
+    observation.robots[j].current_plan.clear();
   }
   const Clock::time_point begin = Clock::now();
   PlanSet plan;

@@ -46,6 +46,10 @@ struct RobotObservation {
   // The route point to steer for now (world/route.h LocalGoal); unset where no route is known
   // (recorded data), where it is the final goal.
   std::optional<Eigen::Vector2d> local_goal;
+  // Where the plan this robot is executing puts it at t = 1..kPredSteps (world frame, held at
+  // its end); empty before its first plan. A planner may keep to its course with it
+  // (SagePlannerConfig::selection "consistent").
+  std::vector<Eigen::Vector2d> current_plan;
   Eigen::Vector2d geometry = Eigen::Vector2d(0.6, 0.5);
   History history = ZeroHistory();
   HistoryMask valid{};

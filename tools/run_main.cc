@@ -98,6 +98,15 @@ int main(int argc, char** argv) {
   app.add_option("--stride", sage_options.stride, "SAGE reverse-diffusion stride")
       ->capture_default_str();
   app.add_flag("--two-stage", sage_options.two_stage, "SAGE two-stage variant");
+  app.add_option("--selection", sage_options.selection,
+                 "SAGE: which sample is executed (lowest_energy: the paper's; consistent: "
+                 "energy plus the deviation from the plan being executed)")
+      ->check(CLI::IsMember({"lowest_energy", "consistent"}))
+      ->capture_default_str();
+  app.add_option("--consistency-weight", sage_options.consistency_weight,
+                 "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")
+      ->check(sage::NonNegativeFinite())
+      ->capture_default_str();
   app.add_option("--w-obs", sage_options.guidance.weights.w_obs,
                  "SAGE weight of the static-obstacle energy J_obs")
       ->capture_default_str();

@@ -223,6 +223,11 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     s.Int("samples", c.samples, 1, 256);
     s.Int("stride", c.stride, 1, 1000);
     s.Double("lambda", c.lambda, 0.0, 100.0);
+    s.String("selection", c.selection);
+    if (c.selection != "lowest_energy" && c.selection != "consistent") {
+      s.Fail("selection", "unknown rule '" + c.selection + "' (known: lowest_energy, consistent)");
+    }
+    s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.RejectUnknown();
   }
   const bool wants_sdd =
@@ -291,6 +296,8 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.samples = config.samples;
             cell.stride = config.stride;
             cell.lambda = config.lambda;
+            cell.selection = config.selection;
+            cell.consistency_weight = config.consistency_weight;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
           cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
@@ -322,6 +329,10 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
     j["samples"] = cell.samples;
     j["stride"] = cell.stride;
     j["lambda"] = cell.lambda;
+    if (cell.selection != "lowest_energy") {
+      j["selection"] = cell.selection;
+      j["consistency_weight"] = cell.consistency_weight;
+    }
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
   return j;
@@ -352,6 +363,12 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.Int("samples", cell.samples, 1, 256, true);
       f.Int("stride", cell.stride, 1, 1000, true);
       f.Double("lambda", cell.lambda, 0.0, 100.0, true);
+      f.String("selection", cell.selection);
+      if (cell.selection != "lowest_energy" && cell.selection != "consistent") {
+        f.Fail("selection",
+               "unknown rule '" + cell.selection + "' (known: lowest_energy, consistent)");
+      }
+      f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }
     f.RejectUnknown();
@@ -423,6 +440,8 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.num_samples = c.samples;
     options.sage.stride = c.stride;
     options.sage.guidance.lambda = c.lambda;
+    options.sage.selection = c.selection;
+    options.sage.consistency_weight = c.consistency_weight;
   }
   Scenario scenario;
   try {

@@ -56,6 +56,8 @@ struct EmbodiedSuiteConfig {
   int samples = 20;                    // SAGE
   int stride = 10;
   double lambda = 0.05;
+  std::string selection = "lowest_energy";  // SagePlannerConfig::selection
+  double consistency_weight = 1.0;
   double deadline = kStepDt;  // wall seconds before a plan counts as a miss
 };
 
@@ -89,6 +91,10 @@ struct EmbodiedCell {
   int samples = 20;             // SAGE rows
   int stride = 10;
   double lambda = 0.05;
+  // Written to the cell's JSON only when not the paper's "lowest_energy", so that the cells of
+  // suites from before the option keep their keys' results (absent means lowest energy).
+  std::string selection = "lowest_energy";
+  double consistency_weight = 1.0;
   std::string checkpoint_sha256;
 };
 

@@ -1,6 +1,7 @@
 #include "sage_core/planners/sage_planner.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "common/json_reader.h"
@@ -24,6 +25,33 @@ void ValidateSampling(const SagePlannerConfig& config) {
     throw ModelError("SAGE planner: stride: must be in [1, " + std::to_string(kMaxPlanStride) +
                      "], not " + std::to_string(config.stride));
   }
+}
+
+void ValidateSelection(const SagePlannerConfig& config) {
+  if (config.selection != "lowest_energy" && config.selection != "consistent") {
+    throw ModelError("SAGE planner: selection: unknown rule '" + config.selection +
+                     "' (known: lowest_energy, consistent)");
+  }
+  if (!std::isfinite(config.consistency_weight) || config.consistency_weight < 0.0 ||
+      config.consistency_weight > 1e6) {
+    throw ModelError("SAGE planner: consistency_weight: must be in [0, 1e6]");
+  }
+}
+
+// C of SagePlannerConfig::selection: how far sample `sample` takes the robots from the plans they
+// are executing, the mean over the horizon of the summed squared distances (m^2).
+double PlanDeviation(const Observation& observation, const JointSample& sample) {
+  double sum = 0.0;
+  for (size_t j = 0; j < observation.robots.size() && j < sample.size(); ++j) {
+    const RobotObservation& robot = observation.robots[j];
+    if (robot.current_plan.size() != static_cast<size_t>(kPredSteps)) continue;
+    Eigen::Vector2d p = robot.position;
+    for (int t = 0; t < kPredSteps; ++t) {
+      p += kStepDt * sample[j][t];
+      sum += (p - robot.current_plan[t]).squaredNorm();
+    }
+  }
+  return sum / kPredSteps;
 }
 
 void ReadWeights(JsonFields& f, EnergyWeights& w) {
@@ -94,7 +122,9 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
           {"w_r2r_from_profile", c.w_r2r_from_profile},
           {"seed_mode", c.seed_mode},
           {"fixed_seed", c.fixed_seed},
-          {"name", c.name}};
+          {"name", c.name},
+          {"selection", c.selection},
+          {"consistency_weight", c.consistency_weight}};
 }
 
 SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what) {
@@ -122,6 +152,11 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   }
   f.UInt64("fixed_seed", c.fixed_seed);
   f.String("name", c.name);
+  f.String("selection", c.selection);
+  f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
+  if (c.selection != "lowest_energy" && c.selection != "consistent") {
+    f.Fail("selection", "unknown rule '" + c.selection + "' (known: lowest_energy, consistent)");
+  }
   f.RejectUnknown();
   return c;
 }
@@ -129,6 +164,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
 SagePlanner::SagePlanner(SagePlannerConfig config) : config_(std::move(config)) {
   if (config_.checkpoint.empty()) throw ModelError("SAGE planner: no checkpoint given");
   ValidateSampling(config_);
+  ValidateSelection(config_);
   model_ = LoadCheckpoint(config_.checkpoint).model;
   model_->eval();
 }
@@ -136,6 +172,7 @@ SagePlanner::SagePlanner(SagePlannerConfig config) : config_(std::move(config)) 
 SagePlanner::SagePlanner(SagePlannerConfig config, SageModel model)
     : config_(std::move(config)), model_(std::move(model)) {
   ValidateSampling(config_);
+  ValidateSelection(config_);
   model_->eval();
 }
 
@@ -205,16 +242,31 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
     plan.sample_energy_terms.push_back(
         {term_a[s][0], term_a[s][1], term_a[s][2], term_a[s][3], term_a[s][4]});
   }
+  const bool consistent = config_.selection == "consistent";
+  std::vector<double> score = plan.sample_energy;
+  std::vector<double> deviation(S, 0.0);
+  if (consistent) {
+    for (int64_t s = 0; s < S; ++s) {
+      deviation[s] = PlanDeviation(observation, plan.robot_samples[s]);
+      score[s] += config_.consistency_weight * deviation[s];
+    }
+  }
   int best = 0;
   for (int s = 1; s < static_cast<int>(S); ++s) {
-    if (plan.sample_energy[s] < plan.sample_energy[best]) best = s;
+    if (score[s] < score[best]) best = s;
   }
   plan.chosen_sample = best;
   plan.chosen = plan.robot_samples[best];
-  char text[160];
-  std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d %s samples",
-                plan.sample_energy[best], static_cast<int>(S),
-                config_.guided ? "guided" : "unguided");
+  char text[200];
+  if (consistent) {
+    std::snprintf(text, sizeof(text), "lowest J + %.3g C = %.4g + %.4g of %d %s samples",
+                  config_.consistency_weight, plan.sample_energy[best], deviation[best],
+                  static_cast<int>(S), config_.guided ? "guided" : "unguided");
+  } else {
+    std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d %s samples",
+                  plan.sample_energy[best], static_cast<int>(S),
+                  config_.guided ? "guided" : "unguided");
+  }
   plan.choice = text;
   plan.timing.encoder_ms = out.encoder_ms;
   plan.timing.denoiser_ms = out.denoiser_ms;

@@ -1,6 +1,6 @@
 // SAGE behind the project's one planner interface: a checkpointed model, N_samp guided (or
 // unguided) joint samples per observation, entity predictions for every observed entity, the
-// energy of every sample, and the lowest-energy sample chosen for execution.
+// energy of every sample, and the lowest-energy (or most consistent) sample chosen for execution.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +34,12 @@ struct SagePlannerConfig {
   std::string seed_mode = "per_call";
   uint64_t fixed_seed = 0;
   std::string name;  // empty: "SAGE", "SAGE-unguided", "SAGE-two-stage", ...
+  // Which sample is executed. "lowest_energy" (the paper's): argmin J. "consistent": argmin
+  // J + consistency_weight * C, C = the mean over the horizon of sum_j |p_j^t - c_j^t|^2 (m^2),
+  // c the robots' current plans (RobotObservation::current_plan; robots without one add 0).
+  // Fresh samples every 0.4 s otherwise let the choice flip between passing left and right.
+  std::string selection = "lowest_energy";
+  double consistency_weight = 1.0;
 };
 
 nlohmann::json ToJson(const SagePlannerConfig& config);
@@ -51,7 +57,7 @@ class SagePlanner : public Planner {
   // entities as sampled by the model, the others extrapolated at constant velocity (last
   // observed step, zero when it is not observed). sample_energy: J of each sample with its own
   // predicted perceived entities and the observation's static obstacles (J_obs, when
-  // weights.use_obs), sample_energy_terms its unweighted terms. chosen: the lowest-energy sample.
+  // weights.use_obs), sample_energy_terms its unweighted terms. chosen: by config.selection.
   PlanSet Plan(const Observation& observation, uint64_t seed) override;
 
   const SagePlannerConfig& config() const { return config_; }

@@ -145,6 +145,32 @@ TEST(EmbodiedSuiteTest, CrowdMixReachesTheCellsAndTheirScenesAndBadSharesAreName
   EXPECT_EQ(ScenarioToJson(after), ScenarioToJson(EmbodiedCellScenario(typed, "")));
 }
 
+TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
+  const std::string ok =
+      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
+          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
+            "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent)");
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"consistency_weight": -1}})")
+                .rfind("suite.json: sage.consistency_weight: ", 0),
+            0u);
+  // The paper's rule leaves the cells as they were (their finished results stay valid).
+  const std::vector<TableCell> plain =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  EXPECT_FALSE(plain[0].config.contains("selection"));
+  const std::vector<TableCell> kept = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(
+          ok + R"(, "sage": {"selection": "consistent", "consistency_weight": 2}})", "suite.json"),
+      "abc");
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].config["selection"], "consistent");
+  EXPECT_NE(kept[0].config.dump(), plain[0].config.dump());  // another key's result
+  EXPECT_FALSE(kept[1].config.contains("selection"));        // Social Force has no samples
+  const EmbodiedCell typed = EmbodiedCellFromJson(kept[0].config, "cell");
+  EXPECT_EQ(typed.selection, "consistent");
+  EXPECT_DOUBLE_EQ(typed.consistency_weight, 2.0);
+}
+
 TEST(EmbodiedSuiteTest, EveryPlannerRunsATinyClosedLoopEpisodeWithFiniteMetrics) {
   const std::string out = EmbodiedTempDir("planners");
   const EmbodiedRunContext context = SmokeContext(out);

@@ -93,6 +93,9 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--planner social_force --sf-headway-margin 5", "headway_margin"},
       {"--planner social_force --sf-headway-range inf", "headway_range"},
       {"--planner social_force --sf-headway-oncoming-speed -0.1", "headway_oncoming_speed"},
+      {"--selection nearest", "--selection"},
+      {"--consistency-weight -1", "--consistency-weight"},
+      {"--consistency-weight nan", "--consistency-weight"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];

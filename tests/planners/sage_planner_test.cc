@@ -124,6 +124,59 @@ TEST(SagePlannerTest, ConfigReadsEverySwitchAndRejectsUnknownFields) {
   }
 }
 
+TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
+  Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
+  // Robot 0 is executing a plan straight along +y at 1 m/s; robot 1 has none yet.
+  for (int t = 0; t < kPredSteps; ++t) {
+    o.robots[0].current_plan.push_back(o.robots[0].position +
+                                       Eigen::Vector2d(0.0, (t + 1) * kStepDt));
+  }
+  // Hand-computed C of every sample: robot 0's mean squared distance from its plan.
+  auto deviation = [&](const JointSample& sample) {
+    double sum = 0.0;
+    const auto p = IntegratePositions(o.robots[0].position, sample[0]);
+    for (int t = 0; t < kPredSteps; ++t) sum += (p[t] - o.robots[0].current_plan[t]).squaredNorm();
+    return sum / kPredSteps;
+  };
+  SagePlannerConfig config;
+  const PlanSet paper = SmallPlanner(config).Plan(o, 9);
+  config.selection = "consistent";
+  config.consistency_weight = 1e6;  // the deviation alone decides
+  const PlanSet kept = SmallPlanner(config).Plan(o, 9);
+  ASSERT_EQ(kept.robot_samples.size(), paper.robot_samples.size());
+  int nearest = 0;
+  for (int s = 0; s < static_cast<int>(kept.robot_samples.size()); ++s) {
+    EXPECT_EQ(kept.sample_energy[s], paper.sample_energy[s]);  // the same samples
+    if (deviation(kept.robot_samples[s]) < deviation(kept.robot_samples[nearest])) nearest = s;
+  }
+  EXPECT_EQ(kept.chosen_sample, nearest);
+  EXPECT_NE(kept.choice.find("lowest J + 1e+06 C"), std::string::npos) << kept.choice;
+  // Weight 0 is the paper's rule; so is consistency without any current plan.
+  config.consistency_weight = 0.0;
+  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
+  config.consistency_weight = 1e6;
+  o.robots[0].current_plan.clear();
+  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
+
+  // Bad settings are refused, in the config file and when the planner is made.
+  try {
+    SagePlannerConfigFromJson({{"selection", "nearest"}}, "planner.json");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent)");
+  }
+  EXPECT_THROW(SagePlannerConfigFromJson({{"consistency_weight", -1.0}}, "p"), std::exception);
+  config.consistency_weight = std::nan("");
+  EXPECT_THROW(SmallPlanner(config), ModelError);
+  SagePlannerConfig round_trip;
+  round_trip.selection = "consistent";
+  round_trip.consistency_weight = 2.5;
+  const SagePlannerConfig read = SagePlannerConfigFromJson(ToJson(round_trip), "x");
+  EXPECT_EQ(read.selection, "consistent");
+  EXPECT_EQ(read.consistency_weight, 2.5);
+}
+
 // One robot at rest at (0, 0) heading for (4, 0) along a wall whose face is 0.5 m to its left
 // (the margin d_safe + radius is 0.3 + 0.39), no entities.
 Observation BesideAWall() {
