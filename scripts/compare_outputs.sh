@@ -61,7 +61,7 @@ record() {
   out="$(cd "$2" && pwd)"
   run=$(program "$build" sage_run)
   dir=$(scenario_dir)
-  checkpoint=checkpoints/sage_sim_cpu.ckpt
+  checkpoint=checkpoints/sage_sim_controlled.ckpt
   duration="${DURATION:-8}"
   cd "$root"
   [[ -n "${SKIP_RUNS:-}" ]] || record_runs

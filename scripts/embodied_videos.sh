@@ -6,15 +6,15 @@
 #
 #   scripts/embodied_videos.sh [checkpoint] [build dir]
 #
-# Defaults: checkpoints/sage_sim_cpu.ckpt (runs/train_sim_cpu/model.ckpt while it is not
+# Defaults: checkpoints/sage_sim_controlled.ckpt (runs/train_sim/model.ckpt while it is not
 # shipped) and build/. Set STILL_AT=<seconds> to choose the still's time (default 6 s) and
 # THREADS=<n> for the planner's CPU threads (default 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-checkpoint="${1:-checkpoints/sage_sim_cpu.ckpt}"
-if [[ ! -f "$checkpoint" && -z "${1:-}" && -f runs/train_sim_cpu/model.ckpt ]]; then
-  checkpoint=runs/train_sim_cpu/model.ckpt
+checkpoint="${1:-checkpoints/sage_sim_controlled.ckpt}"
+if [[ ! -f "$checkpoint" && -z "${1:-}" && -f runs/train_sim/model.ckpt ]]; then
+  checkpoint=runs/train_sim/model.ckpt
 fi
 build="${2:-build}"
 run="$build/tools/sage_run"

@@ -8,7 +8,7 @@ scripts/setup.sh build
 out="${SAGE_MAIN_OUT:-runs/main}"
 build/tools/sage_run \
   --scenario scenarios/crossing.json \
-  --planner sage --checkpoint checkpoints/sage_sim_cpu.ckpt \
+  --planner sage --checkpoint checkpoints/sage_sim_controlled.ckpt \
   --out "$out" \
   --record --progress --threads 1  # one thread: planning is small tensors, and a second thread
                                    # spinning against a busy core made a plan 10x slower here

@@ -2,12 +2,14 @@
 // ETH/UCY/SDD or controlled-simulation windows; resumes an interrupted run from its last
 // checkpoint. Usage: sage_train --config experiments/configs/train_eth_ucy_zara1.json --out DIR
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include "common/command_line.h"
 #include "common/git_revision.h"
 #include "common/json_reader.h"
+#include "sage_core/model/checkpoint.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/trainer.h"
 #include "sage_core/runtime.h"
@@ -78,6 +80,10 @@ int main(int argc, char** argv) {
   app.add_option("--stop-after-steps", stop_after, "stop (checkpointed) after this many steps");
   app.add_flag("--no-resume", no_resume,
                "start afresh even when the run directory has a checkpoint");
+  std::string export_path;
+  app.add_option("--export", export_path,
+                 "write the run's weights so far (<out>/checkpoint.ckpt, float16 as configured) "
+                 "to this file and exit: ships a run stopped before its last epoch");
   if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
@@ -87,6 +93,17 @@ int main(int argc, char** argv) {
     if (!data_root.empty()) config.data.data_root = data_root;
     if (epochs > 0) config.epochs = epochs;
     std::cerr << "sage_train: " << runtime.summary() << ", git " << sage::GitRevision() << "\n";
+    if (!export_path.empty()) {
+      // The header keeps the training's own revision, step and epoch: what the file saw.
+      const std::string from = (std::filesystem::path(out_dir) / "checkpoint.ckpt").string();
+      sage::LoadedCheckpoint run = sage::LoadCheckpoint(from);
+      sage::CheckpointWriteOptions write;
+      write.float16 = config.float16_export;
+      sage::SaveCheckpoint(export_path, run.model, run.meta, write);
+      std::cerr << "sage_train: exported step " << run.meta.step << " (epoch " << run.meta.epoch
+                << " of " << config.epochs << ") of " << from << " to " << export_path << "\n";
+      return 0;
+    }
     sage::SimWindowSource sim;
 #ifdef SAGE_TRAIN_HAS_SIM
     sim = SimWindows;

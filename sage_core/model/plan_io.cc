@@ -85,6 +85,19 @@ Observation ReadObservation(const nlohmann::json& json, const std::string& what)
     r.goal = Point(f, "goal", true, Eigen::Vector2d::Zero());
     if (f.Has("local_goal")) r.local_goal = Point(f, "local_goal", true, r.goal);
     f.Accept("local_goal");
+    if (f.Has("current_plan")) {
+      const nlohmann::json& plan = f.Array("current_plan", true);
+      if (plan.size() != static_cast<size_t>(kPredSteps)) {
+        f.Fail("current_plan", "must have " + std::to_string(kPredSteps) + " positions, has " +
+                                   std::to_string(plan.size()));
+      }
+      for (size_t t = 0; t < plan.size(); ++t) {
+        const std::array<double, 2> q =
+            f.reader().Pair(plan[t], JsonElement(f.FieldName("current_plan"), t));
+        r.current_plan.emplace_back(q[0], q[1]);
+      }
+    }
+    f.Accept("current_plan");
     r.geometry = Point(f, "geometry", false, Eigen::Vector2d(0.6, 0.5));
     if (r.geometry.minCoeff() < 0.0) f.Fail("geometry", "must be non-negative");
     f.Accept("history");  // optional for robots

@@ -84,9 +84,11 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--physics-hz 1e9", "--physics-hz"},
       {"--seed -1", "--seed"},
       {"--threads 100000", "--threads"},
-      {"--planner sage --checkpoint " SAGE_SOURCE_DIR "/checkpoints/sage_sim_cpu.ckpt --samples 0",
+      {"--planner sage --checkpoint " SAGE_SOURCE_DIR
+       "/checkpoints/sage_sim_controlled.ckpt --samples 0",
        "num_samples"},
-      {"--planner sage --checkpoint " SAGE_SOURCE_DIR "/checkpoints/sage_sim_cpu.ckpt --stride 0",
+      {"--planner sage --checkpoint " SAGE_SOURCE_DIR
+       "/checkpoints/sage_sim_controlled.ckpt --stride 0",
        "stride"},
       {"--planner social_force --sf-headway-deceleration -1", "headway_deceleration"},
       {"--planner social_force --sf-headway-reaction-time nan", "headway_reaction_time"},

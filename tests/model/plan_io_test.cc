@@ -33,6 +33,14 @@ TEST(PlanIoTest, ReadsTheDocumentedSceneFormat) {
   EXPECT_EQ(o.robots[0].goal, Eigen::Vector2d(6, 2));
   EXPECT_DOUBLE_EQ(o.robots[0].heading, 0.0);
   EXPECT_EQ(o.robots[0].geometry, Eigen::Vector2d(0.6, 0.5));
+  EXPECT_TRUE(o.robots[0].current_plan.empty());
+  nlohmann::json executing = nlohmann::json::parse(kScene);
+  for (int t = 1; t <= kPredSteps; ++t) {
+    executing["robots"][0]["current_plan"].push_back({1.0 + 0.4 * t, 2.0});
+  }
+  const Observation e0 = ObservationFromJson(executing, "scene.json");
+  ASSERT_EQ(e0.robots[0].current_plan.size(), static_cast<size_t>(kPredSteps));
+  EXPECT_EQ(e0.robots[0].current_plan[11], Eigen::Vector2d(1.0 + 0.4 * 12, 2.0));
   ASSERT_EQ(o.entities.size(), 1u);
   const EntityObservation& e = o.entities[0];
   EXPECT_EQ(e.role, Role::kHnaa);
@@ -58,8 +66,11 @@ TEST(PlanIoTest, BadFieldsGiveOneLineErrorsNamingTheField) {
   EXPECT_EQ(ErrorOf(R"({"robots": [], "profile": "sim"})"),
             "scene.json: robots: must list at least one robot");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1], "speed": 2}]})"),
-            "scene.json: robots[0].speed: unknown key (allowed: geometry, goal, heading, history, "
-            "id, local_goal, position, velocity)");
+            "scene.json: robots[0].speed: unknown key (allowed: current_plan, geometry, goal, "
+            "heading, history, id, local_goal, position, velocity)");
+  EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1],
+                                    "current_plan": [[0, 0], [1, 1]]}]})"),
+            "scene.json: robots[0].current_plan: must have 12 positions, has 2");
   EXPECT_EQ(ErrorOf(R"({"robots": [{"position": [0, 0], "goal": [1, 1]}], "profile": "mars"})"),
             "scene.json: profile: unknown profile 'mars' (known: eth_ucy, sim, sdd)");
 }

@@ -9,7 +9,7 @@
 namespace sage {
 namespace {
 
-const std::string kCheckpoint = std::string(SAGE_SOURCE_DIR) + "/checkpoints/sage_sim_cpu.ckpt";
+const std::string kCheckpoint = std::string(SAGE_SOURCE_DIR) + "/checkpoints/sage_sim_controlled.ckpt";
 
 std::string ErrorOf(const std::string& name, const PlannerOptions& options) {
   try {
