@@ -18,6 +18,7 @@
 #include "harness/robot_metrics_json.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
+#include "sage_core/planners/sage_planner.h"
 #include "sage_core/sim/episode_generator.h"
 #include "sage_core/sim/sdd_replay_scenario.h"
 #include "world/scenario_routes.h"
@@ -224,8 +225,8 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     s.Int("stride", c.stride, 1, 1000);
     s.Double("lambda", c.lambda, 0.0, 100.0);
     s.String("selection", c.selection);
-    if (c.selection != "lowest_energy" && c.selection != "consistent") {
-      s.Fail("selection", "unknown rule '" + c.selection + "' (known: lowest_energy, consistent)");
+    if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
+      s.Fail("selection", problem);
     }
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.RejectUnknown();
@@ -364,9 +365,8 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.Int("stride", cell.stride, 1, 1000, true);
       f.Double("lambda", cell.lambda, 0.0, 100.0, true);
       f.String("selection", cell.selection);
-      if (cell.selection != "lowest_energy" && cell.selection != "consistent") {
-        f.Fail("selection",
-               "unknown rule '" + cell.selection + "' (known: lowest_energy, consistent)");
+      if (const std::string problem = SelectionRuleProblem(cell.selection); !problem.empty()) {
+        f.Fail("selection", problem);
       }
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);

@@ -28,9 +28,8 @@ void ValidateSampling(const SagePlannerConfig& config) {
 }
 
 void ValidateSelection(const SagePlannerConfig& config) {
-  if (config.selection != "lowest_energy" && config.selection != "consistent") {
-    throw ModelError("SAGE planner: selection: unknown rule '" + config.selection +
-                     "' (known: lowest_energy, consistent)");
+  if (const std::string problem = SelectionRuleProblem(config.selection); !problem.empty()) {
+    throw ModelError("SAGE planner: selection: " + problem);
   }
   if (!std::isfinite(config.consistency_weight) || config.consistency_weight < 0.0 ||
       config.consistency_weight > 1e6) {
@@ -93,6 +92,11 @@ JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
 
 }  // namespace
 
+std::string SelectionRuleProblem(const std::string& rule) {
+  if (rule == "lowest_energy" || rule == "consistent") return "";
+  return "unknown rule '" + rule + "' (known: lowest_energy, consistent)";
+}
+
 nlohmann::json ToJson(const SagePlannerConfig& c) {
   const EnergyWeights& w = c.guidance.weights;
   return {{"checkpoint", c.checkpoint},
@@ -154,8 +158,8 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.String("name", c.name);
   f.String("selection", c.selection);
   f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
-  if (c.selection != "lowest_energy" && c.selection != "consistent") {
-    f.Fail("selection", "unknown rule '" + c.selection + "' (known: lowest_energy, consistent)");
+  if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
+    f.Fail("selection", problem);
   }
   f.RejectUnknown();
   return c;

@@ -42,6 +42,10 @@ struct SagePlannerConfig {
   double consistency_weight = 1.0;
 };
 
+// Empty for a known SagePlannerConfig::selection rule, else "unknown rule '<rule>' (known: ...)"
+// for the reader of whichever file or option named it.
+std::string SelectionRuleProblem(const std::string& rule);
+
 nlohmann::json ToJson(const SagePlannerConfig& config);
 SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what);
 
