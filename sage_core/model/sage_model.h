@@ -17,11 +17,14 @@ class SageModelImpl : public torch::nn::Module {
   explicit SageModelImpl(const ModelConfig& config);
 
   // L_diff = masked mean over valid (agent, step, coordinate) entries of (eps - eps_theta)^2,
-  // with k uniform in 1..K and eps ~ N(0, I), both drawn from `generator`.
-  torch::Tensor DiffusionLoss(const SceneBatch& batch, torch::Generator& generator);
+  // with k uniform in 1..K and eps ~ N(0, I), both drawn from `generator`. robot_weight > 1
+  // makes it a weighted mean in which every robot entry counts robot_weight times an entity's
+  // (1: the paper's plain mean, bit for bit).
+  torch::Tensor DiffusionLoss(const SceneBatch& batch, torch::Generator& generator,
+                              double robot_weight = 1.0);
   // The same loss with given levels [B] and noise [B, A, 12, 2] (deterministic evaluation).
   torch::Tensor DiffusionLoss(const SceneBatch& batch, const torch::Tensor& level,
-                              const torch::Tensor& noise);
+                              const torch::Tensor& noise, double robot_weight = 1.0);
 
   // Encoder once, then the denoiser context (cross-attention keys/values) for the batch.
   DenoiserContext EncodeContext(const SceneBatch& batch);

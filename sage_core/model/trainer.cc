@@ -46,20 +46,23 @@ void TruncateLog(const std::string& path, int64_t step) {
 }  // namespace
 
 nlohmann::json ToJson(const TrainConfig& c) {
-  return {{"name", c.name},
-          {"model", ToJson(c.model)},
-          {"data", ToJson(c.data)},
-          {"epochs", c.epochs},
-          {"batch_size", c.batch_size},
-          {"learning_rate", c.learning_rate},
-          {"weight_decay", c.weight_decay},
-          {"grad_clip", c.grad_clip},
-          {"seed", c.seed},
-          {"augment_rotation", c.augment_rotation},
-          {"normalise_from_data", c.normalise_from_data},
-          {"checkpoint_every", c.checkpoint_every},
-          {"log_every", c.log_every},
-          {"float16_export", c.float16_export}};
+  nlohmann::json json = {{"name", c.name},
+                         {"model", ToJson(c.model)},
+                         {"data", ToJson(c.data)},
+                         {"epochs", c.epochs},
+                         {"batch_size", c.batch_size},
+                         {"learning_rate", c.learning_rate},
+                         {"weight_decay", c.weight_decay},
+                         {"grad_clip", c.grad_clip},
+                         {"seed", c.seed},
+                         {"augment_rotation", c.augment_rotation},
+                         {"normalise_from_data", c.normalise_from_data},
+                         {"checkpoint_every", c.checkpoint_every},
+                         {"log_every", c.log_every},
+                         {"float16_export", c.float16_export}};
+  // Written only when set, so that the runs and checkpoints from before it still resume.
+  if (c.robot_loss_weight != 1.0) json["robot_loss_weight"] = c.robot_loss_weight;
+  return json;
 }
 
 TrainConfig TrainConfigFromJson(const nlohmann::json& json, const std::string& what) {
@@ -75,6 +78,7 @@ TrainConfig TrainConfigFromJson(const nlohmann::json& json, const std::string& w
   f.Double("grad_clip", c.grad_clip, 0.0, 1e9);
   f.UInt64("seed", c.seed);
   f.Bool("augment_rotation", c.augment_rotation);
+  f.Double("robot_loss_weight", c.robot_loss_weight, 1e-3, 1e3);
   f.Bool("normalise_from_data", c.normalise_from_data);
   f.Int64("checkpoint_every", c.checkpoint_every, 1, INT64_MAX);
   f.Int64("log_every", c.log_every, 1, INT64_MAX);
@@ -247,7 +251,7 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
         }
       }
       torch::Generator generator = at::detail::createCPUGenerator(step_seed);
-      const torch::Tensor loss = model_->DiffusionLoss(batch, generator);
+      const torch::Tensor loss = model_->DiffusionLoss(batch, generator, config_.robot_loss_weight);
       optimizer->zero_grad();
       loss.backward();
       if (config_.grad_clip > 0.0) {

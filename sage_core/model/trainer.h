@@ -26,6 +26,9 @@ struct TrainConfig {
   double grad_clip = 1.0;         // global L2 norm bound of the gradient; 0 disables
   uint64_t seed = 1;              // model init, data order (seed, epoch), noise (seed, step)
   bool augment_rotation = false;  // rotate each training scene about its origin at random
+  // Weight of a robot's loss entries against an entity's (SageModelImpl::DiffusionLoss); 1 is
+  // the paper's plain mean.
+  double robot_loss_weight = 1.0;
   // Set model.norm.velocity_scale to the RMS of the training targets' velocity components and
   // model.norm.sample_clip to clamp(1.25 max |component| / scale, 4, 20).
   bool normalise_from_data = true;
