@@ -51,10 +51,12 @@ std::string ReadBlob(const std::string& path, const nlohmann::json& header, cons
   blob.Int64("size", size, 0, INT64_MAX, true);
   blob.String("sha256", sha, true);
   blob.Accept("dtype");
-  if (offset + size > static_cast<int64_t>(body.size())) {
-    Fail(path, "truncated: blob '" + name + "' needs bytes " + std::to_string(offset) + ".." +
-                   std::to_string(offset + size) + " after the header, the file has " +
-                   std::to_string(body.size()));
+  // offset + size could overflow: compare each against what is left.
+  const int64_t available = static_cast<int64_t>(body.size());
+  if (size > available || offset > available - size) {
+    Fail(path, "truncated: blob '" + name + "' needs " + std::to_string(size) +
+                   " bytes from offset " + std::to_string(offset) +
+                   " after the header, the file has " + std::to_string(available));
   }
   std::string bytes = body.substr(offset, size);
   if (Sha256Hex(bytes) != sha) Fail(path, "blob '" + name + "' fails its SHA-256 check (corrupt)");
@@ -164,6 +166,19 @@ LoadedCheckpoint ReadCheckpoint(const std::string& path) {
     out.optimizer_blob = ReadBlob(path, out.header, "optimizer", body);
   }
 
+  // Both checks come before the model is built: the header alone must not make this reader
+  // allocate more than the file could hold.
+  const int64_t bytes_per_weight = out.weights_dtype == "float16" ? 2 : 4;
+  if (out.meta.parameter_count > static_cast<int64_t>(weights.size()) / bytes_per_weight) {
+    Fail(path, "parameter_count: " + std::to_string(out.meta.parameter_count) + " " +
+                   out.weights_dtype + " parameters do not fit the " +
+                   std::to_string(weights.size()) + " bytes of blob 'weights'");
+  }
+  if (const int64_t least = ParameterCountLowerBound(out.config);
+      least > out.meta.parameter_count) {
+    Fail(path, "parameter_count: " + std::to_string(out.meta.parameter_count) +
+                   ", but the model of its config has at least " + std::to_string(least));
+  }
   out.model = SageModel(out.config);
   if (out.model->ParameterCount() != out.meta.parameter_count) {
     Fail(path, "parameter_count: " + std::to_string(out.meta.parameter_count) +

@@ -48,6 +48,24 @@ torch::Tensor SageModelImpl::DiffusionLoss(const SceneBatch& batch, const torch:
   return ((predicted - noise).square() * mask).sum() / (2.0 * mask.sum()).clamp_min(1.0);
 }
 
+int64_t ParameterCountLowerBound(const ModelConfig& config) {
+  const EncoderConfig& e = config.encoder;
+  const DenoiserConfig& n = config.denoiser;
+  const int64_t slots = RelationTable::Make(e.homogeneous, e.r2r_edges).num_slots;
+  const int64_t motion = e.lstm_hidden, embed = e.embed_dim, goal = e.goal_dim, d = e.d;
+  const int64_t fused = motion + 3 * embed + goal;
+  int64_t count = 4 * motion * (kHistoryFeatures + motion)  // LSTM input and recurrent weights
+                  + 4 * motion + motion * motion            // state MLP
+                  + 2 * embed + embed * embed + 2 * goal + goal * goal + fused * d + d * d;
+  count += e.layers * ((3 * slots + 1 + 2 * e.ffn_mult) * d * d);  // W_q,k,v per slot, W_o, FFN
+  count += d * d;                                                  // context projection
+  const int64_t m = n.d;
+  count += 2 * m + d * m + n.level_embed * m + m * m + 2 * m;  // input, own context, level, output
+  // Per layer: time and agent attention (qkv, out), cross attention (q, kv, out), FFN.
+  count += n.layers * ((3 + 1 + 3 + 1 + 1 + 1 + 2 * n.ffn_mult) * m * m + 2 * d * m);
+  return count;
+}
+
 int64_t SageModelImpl::ParameterCount() const {
   int64_t n = 0;
   for (const auto& p : parameters()) n += p.numel();

@@ -43,4 +43,10 @@ class SageModelImpl : public torch::nn::Module {
 };
 TORCH_MODULE(SageModel);
 
+// The parameters in the weight matrices of SageModel(config) (biases, norms, embeddings and
+// gates left out: within a few percent below ParameterCount()), from the config alone. A reader
+// compares it with what a file claims before building, so that a header naming an enormous
+// model is refused instead of allocated.
+int64_t ParameterCountLowerBound(const ModelConfig& config);
+
 }  // namespace sage

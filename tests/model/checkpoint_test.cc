@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "model_test_util.h"
@@ -135,17 +136,17 @@ TEST_F(CheckpointTest, CorruptTruncatedMissingAndMismatchedFilesGiveOneLineError
   Write(Path("magic.ckpt"), "PK\x03\x04 not ours");
   EXPECT_NE(LoadError(Path("magic.ckpt")).find("not a SAGE checkpoint"), std::string::npos);
 
-  // A header that claims a wider denoiser than the stored tensors.
+  // A header that claims a narrower denoiser than the stored tensors.
   const size_t first = good.find('\n'), second = good.find('\n', first + 1);
   nlohmann::json header = nlohmann::json::parse(good.substr(first + 1, second - first - 1));
-  ModelConfig wide = SmallConfig();
-  wide.denoiser.d = 64;
-  header["model"]["denoiser"]["d"] = 64;
-  header["parameter_count"] = SageModel(wide)->ParameterCount();
+  ModelConfig narrow = SmallConfig();
+  narrow.denoiser.d = 16;
+  header["model"]["denoiser"]["d"] = 16;
+  header["parameter_count"] = SageModel(narrow)->ParameterCount();
   Write(Path("shape.ckpt"), good.substr(0, first + 1) + header.dump() + good.substr(second));
   const std::string shape = LoadError(Path("shape.ckpt"));
   EXPECT_NE(shape.find("shape.ckpt: tensor 'denoiser."), std::string::npos) << shape;
-  EXPECT_NE(shape.find("the model expects [64"), std::string::npos) << shape;
+  EXPECT_NE(shape.find("the model expects [16"), std::string::npos) << shape;
 
   header["model"]["denoiser"]["d"] = "wide";
   Write(Path("type.ckpt"), good.substr(0, first + 1) + header.dump() + good.substr(second));
@@ -153,6 +154,66 @@ TEST_F(CheckpointTest, CorruptTruncatedMissingAndMismatchedFilesGiveOneLineError
   EXPECT_NE(type.find("denoiser.d: expected an integer, got a string"), std::string::npos) << type;
   for (const std::string& message : {trunc, flip, shape, type}) {
     EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+}
+
+// Numbers in the header are checked before they are used: no overflowing bounds check, no model
+// built (allocated) for a config the file cannot hold.
+TEST_F(CheckpointTest, HeaderNumbersAreCheckedBeforeAnythingIsAllocated) {
+  SaveCheckpoint(Path("good.ckpt"), model_, {});
+  const std::string good = Read(Path("good.ckpt"));
+  const size_t first = good.find('\n'), second = good.find('\n', first + 1);
+  const nlohmann::json original = nlohmann::json::parse(good.substr(first + 1, second - first - 1));
+  auto error_with = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json header = original;
+    edit(header);
+    Write(Path(name), good.substr(0, first + 1) + header.dump() + good.substr(second));
+    const std::string message = LoadError(Path(name));
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find(name), std::string::npos) << message;
+    return message;
+  };
+  // offset + size wraps around int64 without the overflow-safe comparison.
+  const std::string wrap = error_with("wrap.ckpt", [](nlohmann::json& h) {
+    h["weights"]["offset"] = INT64_MAX;
+    h["weights"]["size"] = INT64_MAX;
+  });
+  EXPECT_NE(wrap.find("truncated: blob 'weights' needs"), std::string::npos) << wrap;
+  const std::string late = error_with("late.ckpt", [](nlohmann::json& h) {
+    h["weights"]["offset"] = INT64_MAX - 3;
+    h["weights"]["size"] = 10;
+  });
+  EXPECT_NE(late.find("truncated"), std::string::npos) << late;
+  // A 4096-wide, 32-layer denoiser (about 20 billion parameters, 80 GB) must be refused from the
+  // header: its claimed count cannot fit the weights blob ...
+  const std::string huge_count = error_with("huge_count.ckpt", [](nlohmann::json& h) {
+    h["model"]["denoiser"]["d"] = 4096;
+    h["model"]["denoiser"]["layers"] = 32;
+    h["parameter_count"] = int64_t{20'000'000'000};
+  });
+  EXPECT_NE(huge_count.find("parameter_count: 20000000000 float32 parameters do not fit"),
+            std::string::npos)
+      << huge_count;
+  // ... and when the count is left small, the config's own size gives it away.
+  const std::string huge_config = error_with("huge_config.ckpt", [](nlohmann::json& h) {
+    h["model"]["denoiser"]["d"] = 4096;
+    h["model"]["denoiser"]["layers"] = 32;
+  });
+  EXPECT_NE(huge_config.find("but the model of its config has at least"), std::string::npos)
+      << huge_config;
+}
+
+TEST(ParameterCountLowerBoundTest, IsJustBelowTheBuiltModelsCount) {
+  ModelConfig shipped;  // SPEC widths, the shipped checkpoints' shape
+  shipped.encoder.d = 128;
+  ModelConfig homogeneous = SmallConfig();
+  homogeneous.encoder.homogeneous = true;
+  homogeneous.encoder.r2r_edges = false;
+  for (const ModelConfig& config : {SmallConfig(), ModelConfig(), shipped, homogeneous}) {
+    const int64_t built = SageModel(config)->ParameterCount();
+    const int64_t bound = ParameterCountLowerBound(config);
+    EXPECT_LE(bound, built);
+    EXPECT_GE(bound, 0.9 * built) << "encoder d " << config.encoder.d;
   }
 }
 
