@@ -560,6 +560,10 @@ Scenario ReadScenario(const Json& root, const std::string& source) {
   s.name = r.NonEmptyString(r.Required(root, "", "name"), "name");
   if (const Json* v = Reader::Optional(root, "seed")) s.seed = r.Unsigned(*v, "seed");
   s.duration = r.Positive(r.Required(root, "", "duration"), "duration");
+  if (s.duration > kMaxScenarioDuration) {
+    r.Fail("duration", "must be at most " + std::to_string(static_cast<int>(kMaxScenarioDuration)) +
+                           " s (the schema's limit)");
+  }
   if (const Json* v = Reader::Optional(root, "time_limit")) {
     s.time_limit = ReadTimeLimit(r, *v, "time_limit");
   }
@@ -572,11 +576,19 @@ Scenario ReadScenario(const Json& root, const std::string& source) {
 
   const Json& robots = r.Array(r.Required(root, "", "robots"), "robots");
   if (robots.empty()) r.Fail("robots", "must list at least one robot");
+  if (robots.size() > static_cast<size_t>(kMaxScenarioRobots)) {
+    r.Fail("robots", std::to_string(robots.size()) + " robots, the schema's limit is " +
+                         std::to_string(kMaxScenarioRobots));
+  }
   for (size_t i = 0; i < robots.size(); ++i) {
     s.robots.push_back(ReadRobot(r, robots[i], Element("robots", i), i));
   }
   if (const Json* v = Reader::Optional(root, "entities")) {
     const Json& entities = r.Array(*v, "entities");
+    if (entities.size() > static_cast<size_t>(kMaxScenarioEntities)) {
+      r.Fail("entities", std::to_string(entities.size()) + " entities, the schema's limit is " +
+                             std::to_string(kMaxScenarioEntities));
+    }
     for (size_t k = 0; k < entities.size(); ++k) {
       s.entities.push_back(ReadEntity(r, entities[k], Element("entities", k), k));
     }

@@ -106,6 +106,13 @@ struct TimeLimitSpec {
   double min_seconds = 10.0;  // T_min (s)
 };
 
+// Limits of the schema, enforced by the reader with a one-line error before any work starts:
+// far above the paper's largest scenes (20 robots, SDD crowds of a few hundred) and its 120 s
+// episodes, low enough that a typo cannot ask for hours of physics or gigabytes of model.
+inline constexpr int kMaxScenarioRobots = 100;
+inline constexpr int kMaxScenarioEntities = 2000;
+inline constexpr double kMaxScenarioDuration = 3600.0;  // s
+
 struct Scenario {
   std::string name;
   uint64_t seed = 0;

@@ -350,6 +350,28 @@ TEST(ScenarioErrorTest, OutOfRangeValues) {
               "robot_model.track_width", "exceeds the robot footprint");
 }
 
+// The schema's limits are refused before anything is built: a typo must not ask for hours of
+// physics or thousands of bodies.
+TEST(ScenarioErrorTest, SchemaLimitsOnDurationRobotsAndEntities) {
+  ExpectError(Edit(R"("duration": 25)", R"("duration": 3601)"), "duration",
+              "at most 3600 s (the schema's limit)");
+  EXPECT_EQ(ErrorOf(Edit(R"("duration": 25)", R"("duration": 3600)")).find("duration"),
+            std::string::npos);
+  std::string robots;
+  for (int i = 0; i <= kMaxScenarioRobots; ++i) {
+    robots += std::string(i > 0 ? ", " : "") + R"({"start": [-6, 0], "goal": [6, 0]})";
+  }
+  ExpectError(Edit(R"({"start": [-6, 0], "goal": [6, 0]},)", robots + ","), "robots",
+              "102 robots, the schema's limit is 100");
+  std::string entities;
+  for (int k = 0; k <= kMaxScenarioEntities; ++k) {
+    entities += std::string(k > 0 ? ", " : "") +
+                R"({"role": "PHA", "trajectory": {"dt": 0.4, "points": [[-8, 4]]}})";
+  }
+  ExpectError(Edit(R"("entities": [)", R"("entities": [)" + entities + ","), "entities",
+              "2003 entities, the schema's limit is 2000");
+}
+
 TEST(ScenarioErrorTest, UnknownRole) {
   ExpectError(Edit(R"("role": "PHA")", R"("role": "dog")"), "entities[0].role",
               "unknown role 'dog'");
