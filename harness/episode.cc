@@ -11,6 +11,7 @@
 #include "common/split_mix64.h"
 #include "controllers/robot_limits.h"
 #include "harness/episode_log.h"
+#include "harness/mujoco_messages.h"
 #include "harness/mujoco_scene.h"
 #include "harness/observer.h"
 #include "harness/open_loop_plan_check.h"
@@ -35,6 +36,12 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 
 // A planner that threw or returned an unusable plan: the episode ends as failed, the run goes on.
 class PlannerFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// MuJoCo reset the state or raised an error: the episode ends as failed, the run goes on.
+class PhysicsFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -113,6 +120,7 @@ class EpisodeRunner {
   std::unique_ptr<EpisodeMetrics> metrics_;
   std::unique_ptr<EpisodeLog> log_;
   RobotContacts contacts_;
+  PhysicsWarningMonitor physics_warnings_;
   PlannerLatency latency_;
   double robot_radius_ = 0.0;
 
@@ -298,8 +306,22 @@ void EpisodeRunner::StepPhysics(double t) {
     scene_->PlaceEntity(ki, entities_->PositionAt(ki, t), entities_->states()[k].heading);
   }
   const Clock::time_point begin = Clock::now();
-  scene_->Step();
+  try {
+    scene_->Step();
+  } catch (const MujocoError& e) {
+    throw PhysicsFailure(e.what());
+  }
   result_.physics_wall_seconds += Seconds(begin, Clock::now());
+  for (const PhysicsWarning& warning : physics_warnings_.Poll(scene_->data())) {
+    log_->WritePhysicsWarning(t, warning);
+    if (warning.fatal) {
+      char when[32];
+      std::snprintf(when, sizeof(when), "%.3f", t);
+      throw PhysicsFailure("MuJoCo warning " + warning.name + " at t = " + when + " s (info " +
+                           std::to_string(warning.info) +
+                           "): the simulation became unstable and MuJoCo reset its state");
+    }
+  }
   contacts_.Collect(scene_->data(), scene_->index());
 }
 
@@ -337,7 +359,14 @@ EpisodeResult EpisodeRunner::Run() {
       }
     }
     if (step == total_steps) break;
-    StepPhysics(t);
+    try {
+      StepPhysics(t);
+    } catch (const PhysicsFailure& e) {
+      result_.failed = true;
+      result_.failure = std::string("physics: ") + e.what();
+      result_.sim_time = t;
+      break;
+    }
   }
   if (config_.progress) std::fprintf(stderr, "\n");
   Finish(step, total_steps);

@@ -212,6 +212,19 @@ void EpisodeLog::WriteEvent(const ViolationEvent& e) {
   events_.Write(record.dump());
 }
 
+void EpisodeLog::WritePhysicsWarning(double t, const PhysicsWarning& warning) {
+  const ordered_json record = {{"start", t},
+                               {"end", t},
+                               {"duration", 0.0},
+                               {"kind", "physics_warning"},
+                               {"robot", -1},
+                               {"warning", warning.name},
+                               {"count", warning.count},
+                               {"info", warning.info},
+                               {"fatal", warning.fatal}};
+  events_.Write(record.dump());
+}
+
 void EpisodeLog::WriteSummary(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
                               const std::string& planner, const EpisodeResult& result) {
   const double duration = config.duration > 0 ? config.duration : scenario.duration;

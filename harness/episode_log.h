@@ -7,6 +7,7 @@
 
 #include "harness/episode.h"
 #include "harness/jsonl_writer.h"
+#include "harness/mujoco_messages.h"
 
 namespace sage {
 
@@ -22,6 +23,8 @@ class EpisodeLog {
   void WriteTick(const TickSnapshot& tick);
   void WritePlan(double t, const PlanSet& plan, const std::string& planner);
   void WriteEvent(const ViolationEvent& event);
+  // kind "physics_warning": MuJoCo's warning counter rose (robot -1, start = end = t).
+  void WritePhysicsWarning(double t, const PhysicsWarning& warning);
   // summary.json, atomically: per-robot and per-episode metrics, scenario, config, seed, revision.
   void WriteSummary(const Scenario& scenario, const EpisodeConfig& config, uint64_t seed,
                     const std::string& planner, const EpisodeResult& result);
