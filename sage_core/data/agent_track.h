@@ -41,6 +41,9 @@ struct Recording {
                                    // "eth_ucy/eth/test/biwi_eth.txt"
   double frames_per_step = 10.0;   // source frames per 0.4 s step (10 ETH/UCY, 12 SDD)
   std::vector<AgentTrack> tracks;  // sorted by id
+  // Tracks whose footprint is not their own but a fallback (SDD tracks missing from the box-size
+  // file get their label's median box), for the readers' one warning with counts.
+  int geometry_fallbacks = 0;
 
   int FirstStep() const;  // smallest recorded step (0 for an empty recording)
   int LastStep() const;

@@ -84,10 +84,29 @@ std::vector<Recording> LoadRecordings(const DatasetSpec& spec, const std::string
   return recordings;
 }
 
-std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root) {
+std::string GeometryFallbackWarning(const std::vector<Recording>& recordings) {
+  size_t tracks = 0, fallbacks = 0, files = 0;
+  for (const Recording& recording : recordings) {
+    tracks += recording.tracks.size();
+    fallbacks += static_cast<size_t>(recording.geometry_fallbacks);
+    files += recording.geometry_fallbacks > 0 ? 1 : 0;
+  }
+  if (fallbacks == 0) return "";
+  return "warning: " + std::to_string(fallbacks) + " of " + std::to_string(tracks) +
+         " SDD tracks (in " + std::to_string(files) + " of " + std::to_string(recordings.size()) +
+         " files) are not in " + kSddBoxSizes + ": they get their label's median box";
+}
+
+std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root,
+                                      std::ostream* warnings) {
   const WindowOptions options = WindowOptionsFor(spec);
   std::vector<SceneWindow> windows;
-  for (const Recording& recording : LoadRecordings(spec, data_root)) {
+  const std::vector<Recording> recordings = LoadRecordings(spec, data_root);
+  if (const std::string warning = GeometryFallbackWarning(recordings);
+      !warning.empty() && warnings != nullptr) {
+    *warnings << warning << std::endl;
+  }
+  for (const Recording& recording : recordings) {
     std::vector<SceneWindow> part = BuildWindows(recording, options);
     windows.insert(windows.end(), std::make_move_iterator(part.begin()),
                    std::make_move_iterator(part.end()));

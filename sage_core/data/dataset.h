@@ -3,6 +3,7 @@
 // cuts them into SceneWindows.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,13 @@ DatasetFiles ListDatasetFiles(const DatasetSpec& spec, const std::string& data_r
 std::vector<Recording> LoadRecordings(const DatasetSpec& spec, const std::string& data_root);
 
 // All windows of the spec, recording after recording (BuildWindows order within
-// each).
-std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root);
+// each). When SDD tracks are missing from the box-size file, one line to `warnings` (if given)
+// counts them: they get their label's median box.
+std::vector<SceneWindow> BuildDataset(const DatasetSpec& spec, const std::string& data_root,
+                                      std::ostream* warnings = nullptr);
+
+// "warning: N of M SDD tracks (in K of F files) are not in <box file>: ..." for the recordings
+// with geometry fallbacks; empty when there are none.
+std::string GeometryFallbackWarning(const std::vector<Recording>& recordings);
 
 }  // namespace sage

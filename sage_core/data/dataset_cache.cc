@@ -76,7 +76,7 @@ LoadedDataset LoadOrBuildDataset(const DatasetSpec& spec, const std::string& dat
   }
 
   const Stopwatch build_watch;
-  result.windows = BuildDataset(spec, data_root);
+  result.windows = BuildDataset(spec, data_root, options.warnings);
   result.build = build_watch.Elapsed();
 
   const Stopwatch write_watch;

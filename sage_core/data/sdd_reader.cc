@@ -92,6 +92,7 @@ Recording LoadSddRecording(const std::string& path, const std::string& source, S
     track.label = rows.labels.at(series.id);
     track.role = RoleOfSddLabel(track.label);
     track.geometry = SddTrackGeometry(boxes, video.scene, video.video, series.id, track.label);
+    if (!boxes.FindPx(video.scene, video.video, series.id)) ++recording.geometry_fallbacks;
     recording.tracks.push_back(std::move(track));
   }
   return recording;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <sstream>
 
 #include "sage_core/data/dataset_spec.h"
 #include "sage_core/data/dataset_stats.h"
@@ -109,6 +110,23 @@ TEST(Dataset, FixtureWindowCountsByHand) {
     EXPECT_EQ(w.robot_roles, std::vector<Role>{Role::kHnaa});
   }
   for (const SceneWindow& w : raw_test) EXPECT_EQ(w.source, "sdd/from_raw/toy_video0.csv");
+}
+
+// The fixture's box-size file lists track 1 of toy_video0 and track 5 of toy_video1 only.
+TEST(Dataset, TracksMissingFromTheBoxSizeFileAreCountedInOneWarning) {
+  std::ostringstream warnings;
+  const std::vector<SceneWindow> test =
+      BuildDataset(ParseDatasetSource("sdd/raw/test"), FixtureRoot(), &warnings);
+  EXPECT_EQ(test.size(), 13u) << "the warning changes nothing else";
+  EXPECT_EQ(warnings.str(),
+            "warning: 3 of 4 SDD tracks (in 1 of 1 files) are not in "
+            "sdd/from_raw/track_box_sizes.csv: they get their label's median box\n");
+  std::ostringstream eth;
+  BuildDataset(ParseDatasetSource("eth_ucy/toy/test"), FixtureRoot(), &eth);
+  EXPECT_EQ(eth.str(), "") << "ETH/UCY has no box sizes to miss";
+  const std::vector<Recording> real =
+      LoadRecordings(ParseDatasetSource("sdd/raw/test"), testing_support::RealDataRoot());
+  EXPECT_EQ(GeometryFallbackWarning(real), "") << "the shipped file lists every shipped track";
 }
 
 TEST(Dataset, StatsCountRolesAndPadding) {
