@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
     const bool is_path = table.find('/') != std::string::npos ||
                          (table.size() > 5 && table.substr(table.size() - 5) == ".json");
     const std::string spec_path = is_path ? table : config_dir + "/" + table + ".json";
-    const sage::TableSpec spec = sage::LoadTableSpec(spec_path, overrides);
+    sage::TableSpec spec = sage::LoadTableSpec(spec_path, overrides);
+    sage::PinTableInputs(spec, runner_options.data_root);
     const sage::RuntimeReport runtime = sage::ConfigureRuntime(threads);
     runner_options.log = &std::cerr;
     const std::vector<sage::TableCell> cells = sage::TableCells(spec);

@@ -96,6 +96,7 @@ std::unique_ptr<Planner> TableCellRunner::MakeCellPlanner(const json& planner) c
   json options = planner;
   options.erase("name");
   options.erase("checkpoint_key");
+  options.erase("checkpoint_sha256");
   return std::make_unique<SagePlanner>(SagePlannerConfigFromJson(options, "planner"));
 }
 

@@ -1,6 +1,7 @@
 #include "experiments/lib/table_spec.h"
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -8,6 +9,8 @@
 #include "common/input_error.h"
 #include "common/input_file.h"
 #include "common/json_reader.h"
+#include "sage_core/data/dataset_cache.h"
+#include "sage_core/data/dataset_spec.h"
 #include "sage_core/data/pseudo_roles.h"
 #include "sage_core/planners/sage_planner.h"
 
@@ -332,6 +335,44 @@ TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides
 
 std::string CellKey(const json& cell_config) {
   return "c" + Sha256Hex(cell_config.dump()).substr(0, 16);
+}
+
+void PinTableInputs(TableSpec& spec, const std::string& data_root) {
+  std::map<std::string, std::string> data_hashes, checkpoint_hashes;  // each input hashed once
+  for (TableRow& row : spec.rows) {
+    for (json& part : row.parts) {
+      json& data = part["data"];
+      if (data.value("source", "") == "dataset") {
+        DatasetSpec dataset = ParseDatasetSource(data["dataset"].get<std::string>());
+        dataset.roles = *ParsePseudoRoleStrategy(data["pseudo_roles"].get<std::string>());
+        dataset.num_robots = data["num_robots"];
+        const std::string id = data.dump();
+        auto it = data_hashes.find(id);
+        if (it == data_hashes.end()) {
+          try {
+            it = data_hashes.emplace(id, DatasetCacheKey(dataset, data_root)).first;
+          } catch (const std::exception& e) {
+            throw TableError(spec.source_path + ": row '" + row.id + "': " + e.what());
+          }
+        }
+        data["files_sha256"] = it->second;
+      }
+      json& planner = part["planner"];
+      if (planner.value("name", "") == "sage") {
+        const std::string file = planner["checkpoint"];
+        auto it = checkpoint_hashes.find(file);
+        if (it == checkpoint_hashes.end()) {
+          try {
+            CheckInputFile(file, kMaxDataInputBytes);
+            it = checkpoint_hashes.emplace(file, Sha256File(file)).first;
+          } catch (const std::exception& e) {
+            throw TableError(spec.source_path + ": row '" + row.id + "': checkpoint: " + e.what());
+          }
+        }
+        planner["checkpoint_sha256"] = it->second;
+      }
+    }
+  }
 }
 
 std::vector<TableCell> TableCells(const TableSpec& spec) {

@@ -75,6 +75,13 @@ TableSpec ParseTableSpec(const nlohmann::json& json, const std::string& what,
 // sorted), so that rows and tables with the same cell share one result.
 std::string CellKey(const nlohmann::json& cell_config);
 
+// Pins every part to the content of its inputs, so that a cell key (and a finished cell) covers
+// them: dataset parts get data.files_sha256 (DatasetCacheKey: the recordings' and auxiliary
+// files' hashes under data_root and the window format), SAGE parts planner.checkpoint_sha256.
+// Rerunning a table on other data or another checkpoint into the same folder then computes
+// new cells instead of reusing the old ones. Throws TableError naming a missing file.
+void PinTableInputs(TableSpec& spec, const std::string& data_root);
+
 // One cell per distinct part config of the rows that are not quoted, in row order.
 std::vector<TableCell> TableCells(const TableSpec& spec);
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/hash.h"
 #include "experiments/lib/shard_runner.h"
 #include "experiments/lib/table_cell.h"
 #include "experiments/lib/table_report.h"
@@ -216,6 +217,73 @@ TEST(TablesSpec, EveryKthSubsetIsDeterministicAndBounded) {
   EXPECT_TRUE(EveryKthSubset(0, 3).empty());
   EXPECT_NE(WindowPlanSeed(1, 0), WindowPlanSeed(1, 1));
   EXPECT_NE(WindowPlanSeed(1, 0), WindowPlanSeed(2, 0));
+}
+
+// Cells are keyed by their inputs' content: other data files or another checkpoint give other
+// cells, the same content under another root the same cells.
+TEST(TablesSpec, PinnedInputsKeyTheCellsByTheDataFilesAndTheCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / "sage_tables_pinned";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fixture = std::string(SAGE_SOURCE_DIR) + "/tests/data/fixtures/data";
+  fs::copy(fixture, dir / "a", fs::copy_options::recursive);
+  fs::copy(fixture, dir / "b", fs::copy_options::recursive);
+  {
+    std::ofstream ckpt(dir / "m.ckpt");
+    ckpt << "one";
+  }
+  const nlohmann::json table = {
+      {"name", "t"},
+      {"title", "T"},
+      {"label_columns", {"Method"}},
+      {"columns", {"CR"}},
+      {"checkpoints", {{"sdd", (dir / "m.ckpt").string()}}},
+      {"rows",
+       {{{"id", "a"},
+         {"labels", {{"Method", "SAGE"}}},
+         {"planner", {{"name", "sage"}}},
+         {"parts", {{{"source", "dataset"}, {"dataset", "sdd/raw/test"}}}}},
+        {{"id", "b"},
+         {"labels", {{"Method", "SF"}}},
+         {"planner", {{"name", "social_force"}}},
+         {"parts", {{{"source", "dataset"}, {"dataset", "sdd/raw/test"}}}}}}}};
+  auto keys = [&](const std::string& root) {
+    TableSpec spec = ParseTableSpec(table, "t.json");
+    PinTableInputs(spec, (dir / root).string());
+    EXPECT_EQ(spec.rows[0].parts[0]["planner"]["checkpoint_sha256"], Sha256File(dir / "m.ckpt"));
+    EXPECT_FALSE(spec.rows[1].parts[0]["planner"].contains("checkpoint_sha256"));
+    EXPECT_EQ(spec.rows[0].parts[0]["data"]["files_sha256"].get<std::string>().size(), 64u);
+    std::vector<std::string> out;
+    for (const TableCell& cell : TableCells(spec)) out.push_back(cell.key);
+    return out;
+  };
+  const std::vector<std::string> a = keys("a");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(keys("b"), a) << "the same files under another root are the same cells";
+  {
+    std::ofstream edit(dir / "b/sdd/from_raw/toy_video0.csv", std::ios::app);
+    edit << "240,1,210.0,200.0,Pedestrian\n";
+  }
+  const std::vector<std::string> edited = keys("b");
+  EXPECT_NE(edited[0], a[0]);
+  EXPECT_NE(edited[1], a[1]);
+  {
+    std::ofstream ckpt(dir / "m.ckpt");
+    ckpt << "two";
+  }
+  const std::vector<std::string> retrained = keys("a");
+  EXPECT_NE(retrained[0], a[0]) << "another checkpoint, another SAGE cell";
+  EXPECT_EQ(retrained[1], a[1]) << "the baseline does not depend on it";
+  fs::remove(dir / "m.ckpt");
+  TableSpec spec = ParseTableSpec(table, "t.json");
+  try {
+    PinTableInputs(spec, (dir / "a").string());
+    ADD_FAILURE() << "a missing checkpoint was accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: row 'a': checkpoint: "), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 TEST(TablesSpec, BadDefinitionsNameTheFileAndField) {
