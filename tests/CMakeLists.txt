@@ -33,6 +33,8 @@ sage_add_test_suite(model sage_core_model)
 sage_add_test_suite(harness sage_harness sage_core_planners sage_core_sim PNG::PNG)
 sage_add_test_suite(recording sage_harness_recording sage_mjcf)
 sage_add_test_suite(experiments sage_experiments)
+# The README's and the docs' command blocks against the built programs (no library).
+sage_add_test_suite(docs)
 
 # The layers of the source tree: no header or source of a lower layer includes a higher one
 # (scripts/check_layers.sh), and the check itself rejects a planted violation.

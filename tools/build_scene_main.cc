@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -74,10 +75,18 @@ int main(int argc, char** argv) {
     return kFailure;
   }
   try {
+    // The output's folder is made, as --out folders are by the other programs.
+    const std::filesystem::path parent = std::filesystem::path(output_path).parent_path();
+    std::error_code error;
+    if (!parent.empty()) std::filesystem::create_directories(parent, error);
+    if (error) {
+      throw std::runtime_error(parent.string() + ": cannot create the folder: " + error.message());
+    }
     sage::WriteFileAtomically(output_path, xml);
   } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
-    return kFailure;
+    // An output path that cannot be written is bad input, like an unreadable scenario.
+    std::cerr << "sage_build_scene: " << e.what() << "\n";
+    return kBadInput;
   }
   return 0;
 }

@@ -86,5 +86,17 @@ TEST_F(BuildSceneCliTest, BadCommandLinesExitWithTwo) {
   EXPECT_EQ(RunProgram(dir_, "--help").exit_code, 0);
 }
 
+TEST_F(BuildSceneCliTest, MakesTheOutputFolderAndRefusesAnUnwritableOne) {
+  const std::string nested = dir_.File("new/folder/scene.xml");
+  EXPECT_EQ(RunProgram(dir_, "'" + kCrossing + "' -o '" + nested + "'").exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(nested));
+  // A file where the folder should be: exit 2, one line naming it.
+  const std::string blocked = dir_.File("new/folder/scene.xml/inside.xml");
+  const auto run = RunProgram(dir_, "'" + kCrossing + "' -o '" + blocked + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("new/folder/scene.xml"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;
+}
+
 }  // namespace
 }  // namespace sage
