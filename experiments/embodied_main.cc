@@ -1,6 +1,7 @@
 // sage_embodied: runs the embodied suite (every planner closed loop in MuJoCo on generated scenes
 // and SDD replays), one shard at a time and resumably, and merges the cells into tables.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
+#include "common/input_file.h"
 #include "experiments/lib/embodied_aggregate.h"
 #include "experiments/lib/embodied_suite.h"
 #include "experiments/lib/shard_runner.h"
@@ -68,6 +70,24 @@ int main(int argc, char** argv) {
     }
     const std::vector<sage::TableCell> cells = sage::EmbodiedCells(config, checkpoint_sha);
     if (!merge) {
+      // Data the suite names must exist before any cell runs: a missing file would otherwise
+      // become cells "without a scene" and a table with holes.
+      if (std::find(config.scene_sets.begin(), config.scene_sets.end(), "sdd") !=
+          config.scene_sets.end()) {
+        std::vector<std::string> files = config.sdd_files;
+        files.push_back("sdd/from_raw/track_box_sizes.csv");
+        for (size_t i = 0; i < files.size(); ++i) {
+          try {
+            sage::CheckInputFile(data_root + "/" + files[i], sage::kMaxTextInputBytes);
+          } catch (const sage::InputError& e) {
+            throw std::invalid_argument(config_path + ": " +
+                                        (i < config.sdd_files.size()
+                                             ? "sdd.files[" + std::to_string(i) + "]"
+                                             : std::string("(the SDD box sizes)")) +
+                                        ": " + e.what() + " (--data-root " + data_root + ")");
+          }
+        }
+      }
       sage::ConfigureRuntime(threads);
       sage::EmbodiedRunContext context;
       context.checkpoint = checkpoint;

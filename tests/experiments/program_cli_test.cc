@@ -69,5 +69,34 @@ INSTANTIATE_TEST_SUITE_P(AllPrograms, ProgramCliTest,
                            return std::filesystem::path(info.param).filename().string();
                          });
 
+// A suite naming SDD data that is not there is bad input before any cell runs (it used to exit
+// 0 with the cells tabled as "without a scene").
+TEST(EmbodiedCliTest, ASuiteNamingAMissingDataFileIsBadInput) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("embodied_cli_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string config =
+      Slurp(std::string(SAGE_SOURCE_DIR) + "/experiments/configs/embodied_smoke.json");
+  const std::string file = "sdd/from_raw/gates_video2.csv";
+  ASSERT_NE(config.find(file), std::string::npos);
+  config.replace(config.find(file), file.size(), "sdd/from_raw/nope_video9.csv");
+  {
+    std::ofstream out(dir / "suite.json");
+    out << config;
+  }
+  const std::filesystem::path out = dir / "out";
+  const ProgramRun r =
+      RunProgram("experiments/sage_embodied",
+                 "--config '" + (dir / "suite.json").string() + "' --out '" + out.string() +
+                     "' --checkpoint '" SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("suite.json: sdd.files[0]: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nope_video9.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "nothing is written";
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace sage
