@@ -29,6 +29,21 @@ add_compile_options(-fPIC)
 
 option(SAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SAGE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Release checks, not CI (time): scripts/sanitize.sh builds the suite with SAGE_SANITIZE,
+# scripts/fuzz.sh the libFuzzer targets of tests/fuzz/ with SAGE_FUZZ (clang).
+option(SAGE_SANITIZE "Compile everything with AddressSanitizer and UBSan" OFF)
+option(SAGE_FUZZ "Build the libFuzzer targets (clang), everything with ASan and UBSan" OFF)
+if(SAGE_SANITIZE OR SAGE_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SAGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SAGE_FUZZ needs clang (CXX=clang++): libFuzzer is part of it")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -62,6 +77,10 @@ add_subdirectory(sage_core)
 add_subdirectory(harness)
 add_subdirectory(tools)
 add_subdirectory(experiments)
+
+if(SAGE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(SAGE_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs (idempotent) and configures and builds it.
 # Usage: scripts/setup.sh [build-dir]   (default: build). Needs root (or sudo) only to install.
+#        scripts/setup.sh --deps-only  installs the packages and stops (scripts/sanitize.sh, fuzz.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir="${1:-build}"
@@ -28,6 +29,8 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get update -q
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+
+if [[ $build_dir == --deps-only ]]; then exit 0; fi
 
 jobs=$(nproc)
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
