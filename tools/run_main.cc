@@ -161,6 +161,10 @@ int main(int argc, char** argv) {
   app.add_option("--sf-headway-oncoming-speed", headway.oncoming_speed,
                  "Social Force headway: entities closing faster are left to the forces (m/s)")
       ->capture_default_str();
+  app.add_option("--sf-yield-range", options.social_force.yield_range,
+                 "Social Force: a stalled robot this close to a stalled robot of lower index "
+                 "backs off (m, 0: off)")
+      ->capture_default_str();
   auto* seed_option =
       app.add_option("--seed", seed, "episode seed (default: the scenario's)")->check(sage::Seed());
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "common/number_format.h"
 #include "world/layout.h"
@@ -155,6 +156,15 @@ SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : opti
     throw std::invalid_argument("SocialForcePlanner: stall_entity_range_scale: must be in (0, 1]");
   }
   options_.headway.Validate("SocialForcePlanner: ");
+  for (const auto& [value, field, hi] :
+       {std::tuple{options_.yield_range, "yield_range", 20.0},
+        std::tuple{options_.yield_distance, "yield_distance", 20.0},
+        std::tuple{options_.yield_speed, "yield_speed", 5.0}}) {
+    if (!std::isfinite(value) || value < 0.0 || value > hi) {
+      throw std::invalid_argument(std::string("SocialForcePlanner: ") + field +
+                                  ": must be in [0, " + FormatNumber(hi) + "]");
+    }
+  }
 }
 
 PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed*/) {
@@ -194,6 +204,18 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     a.reactive = true;
     a.stop_at_goal = (a.goal - robot.goal).norm() < 1e-9;
     agents.push_back(a);
+  }
+  // Robot-robot deadlocks: the higher index of two stalled robots backs off.
+  for (size_t r = 1; r < num_robots && options_.yield_range > 0.0; ++r) {
+    if (!stalled[r]) continue;
+    for (size_t q = 0; q < r; ++q) {
+      const Eigen::Vector2d away = agents[r].position - agents[q].position;
+      if (!stalled[q] || away.norm() > options_.yield_range || away.norm() < 1e-9) continue;
+      agents[r].goal = agents[r].position + options_.yield_distance * away.normalized();
+      agents[r].desired_speed = options_.yield_speed;
+      agents[r].stop_at_goal = true;
+      break;
+    }
   }
   std::vector<Eigen::Vector2d> entity_velocity;
   for (const EntityObservation& entity : observation.entities) {

@@ -29,6 +29,14 @@ struct SocialForcePlannerOptions {
   // crowd then opens for it instead of waiting at the mouth. 1 disables it.
   StallTest stall;
   double stall_entity_range_scale = 0.3;
+  // Robot-robot deadlock (two robots face to face in a door too narrow for both, where the
+  // forces balance): a stalled robot within yield_range of a stalled robot of lower index yields
+  // for this plan, backing yield_distance away from it instead of heading for its goal, so the
+  // other passes. The team planner may order its own robots; entities are never asked to yield.
+  // yield_range 0 disables it.
+  double yield_range = 2.0;     // m between the robots' centres
+  double yield_distance = 2.0;  // m backed off
+  double yield_speed = 0.5;     // m/s while backing off
   // Headway: in the roll-out a robot that has not stalled closes on an entity ahead of it (one
   // not walking towards it) no faster than it could still stop short of it if the entity stopped
   // dead, after a reaction time of one replanning period. The social force alone follows a

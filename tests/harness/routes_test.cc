@@ -62,6 +62,32 @@ TEST(RoutesEpisodeTest, BaselinesFollowTheRouteThroughTheGapAndTheDoor) {
   }
 }
 
+// The shipped doorway and bottleneck examples, solved by Social Force: in the doorway the two
+// robots meet face to face in the 1.2 m door, where the forces balance; the robot of higher index
+// yields (backs off) and both arrive without an at-fault contact. Without yielding both stall.
+TEST(RoutesEpisodeTest, SocialForceSolvesTheDoorwayAndBottleneckExamples) {
+  for (const std::string name : {"doorway", "bottleneck"}) {
+    const Scenario scenario =
+        LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/" + name + ".json");
+    for (const double yield_range : {2.0, 0.0}) {
+      SCOPED_TRACE(name + " yield_range " + std::to_string(yield_range));
+      SocialForcePlannerOptions options;
+      options.yield_range = yield_range;
+      SocialForcePlanner planner(options);
+      const EpisodeResult result =
+          RunEpisode(scenario, planner, EpisodeConfig(), TempDir("example_" + name));
+      ASSERT_FALSE(result.failed) << result.failure;
+      int successes = 0;
+      for (const RobotMetrics& robot : result.robots) successes += robot.success() ? 1 : 0;
+      if (yield_range > 0.0) {
+        EXPECT_EQ(successes, static_cast<int>(result.robots.size()));
+      } else if (name == "doorway") {
+        EXPECT_EQ(successes, 0) << "the door deadlocks without yielding";
+      }
+    }
+  }
+}
+
 TEST(RoutesEpisodeTest, AnUnreachableGoalFailsBeforeAnythingIsWritten) {
   Scenario scenario = LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/bottleneck.json");
   scenario.layout.passage_width = 0.8;  // narrower than the robot with its margin

@@ -125,6 +125,15 @@ TEST(SocialForceHeadway, RejectsBadValuesWithTheFieldNamed) {
   o = {};
   o.headway.oncoming_speed = -0.1;
   expect_rejected(o, "headway_oncoming_speed");
+  o = {};
+  o.yield_range = -1.0;
+  expect_rejected(o, "yield_range");
+  o = {};
+  o.yield_distance = std::nan("");
+  expect_rejected(o, "yield_distance");
+  o = {};
+  o.yield_speed = 50.0;
+  expect_rejected(o, "yield_speed");
 }
 
 }  // namespace
