@@ -205,12 +205,19 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     a.stop_at_goal = (a.goal - robot.goal).norm() < 1e-9;
     agents.push_back(a);
   }
-  // Robot-robot deadlocks: the higher index of two stalled robots backs off.
+  // Robot-robot deadlocks: of two stalled robots face to face (each heads for a goal on the
+  // other's side: within 60 degrees of the line between them), the higher index backs off.
+  const auto heads_towards = [&](size_t from, size_t to) {
+    const Eigen::Vector2d line = agents[to].position - agents[from].position;
+    const Eigen::Vector2d heading = agents[from].goal - agents[from].position;
+    return heading.norm() > 1e-9 && line.dot(heading) > 0.5 * line.norm() * heading.norm();
+  };
   for (size_t r = 1; r < num_robots && options_.yield_range > 0.0; ++r) {
     if (!stalled[r]) continue;
     for (size_t q = 0; q < r; ++q) {
       const Eigen::Vector2d away = agents[r].position - agents[q].position;
       if (!stalled[q] || away.norm() > options_.yield_range || away.norm() < 1e-9) continue;
+      if (!heads_towards(r, q) || !heads_towards(q, r)) continue;
       agents[r].goal = agents[r].position + options_.yield_distance * away.normalized();
       agents[r].desired_speed = options_.yield_speed;
       agents[r].stop_at_goal = true;

@@ -30,11 +30,14 @@ struct SocialForcePlannerOptions {
   StallTest stall;
   double stall_entity_range_scale = 0.3;
   // Robot-robot deadlock (two robots face to face in a door too narrow for both, where the
-  // forces balance): a stalled robot within yield_range of a stalled robot of lower index yields
-  // for this plan, backing yield_distance away from it instead of heading for its goal, so the
-  // other passes. The team planner may order its own robots; entities are never asked to yield.
-  // yield_range 0 disables it.
-  double yield_range = 2.0;     // m between the robots' centres
+  // forces balance): a stalled robot within yield_range of a stalled robot of lower index, the
+  // two heading for goals on each other's side, yields for this plan, backing yield_distance
+  // away from it instead of heading for its goal, so the other passes. The team planner may order
+  // its own robots; entities are never asked to yield. yield_range 0 disables it, the default: it
+  // solves the doorway example (two robots meeting in its door), but on the embodied suite robots
+  // that yield in crowds time out more often than they deadlock (N_r = 3 success 0.88 / 0.75
+  // without, 0.79 / 0.65 with, controlled / SocialGym-style; docs/EMBODIED.md).
+  double yield_range = 0.0;     // m between the robots' centres
   double yield_distance = 2.0;  // m backed off
   double yield_speed = 0.5;     // m/s while backing off
   // Headway: in the roll-out a robot that has not stalled closes on an entity ahead of it (one

@@ -62,9 +62,10 @@ TEST(RoutesEpisodeTest, BaselinesFollowTheRouteThroughTheGapAndTheDoor) {
   }
 }
 
-// The shipped doorway and bottleneck examples, solved by Social Force: in the doorway the two
-// robots meet face to face in the 1.2 m door, where the forces balance; the robot of higher index
-// yields (backs off) and both arrive without an at-fault contact. Without yielding both stall.
+// The shipped doorway and bottleneck examples, solved by Social Force with yielding on (off by
+// default, SocialForcePlannerOptions::yield_range): in the doorway the two robots meet face to
+// face in the 1.2 m door, where the forces balance; the robot of higher index backs off and both
+// arrive without an at-fault contact. Without yielding both stall in the door.
 TEST(RoutesEpisodeTest, SocialForceSolvesTheDoorwayAndBottleneckExamples) {
   for (const std::string name : {"doorway", "bottleneck"}) {
     const Scenario scenario =
