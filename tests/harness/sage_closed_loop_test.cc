@@ -1,9 +1,11 @@
 // SAGE itself in the closed loop: the shipped checkpoint of the main job drives a MuJoCo robot to
-// its goal 10 m away, which the checkpoint it replaced never did (it wandered near its start).
-// Avoiding a pedestrian who crosses the path is not asserted yet: with a replayed walker crossing
-// at x = 0 (x from -5 to 5, the walker from y = -5.5 at 1 m/s) the robot reaches its goal in 8 of 8 seeds but touches the
-// walker in 6 (docs/EMBODIED.md); the assertion comes with the model that passes it.
+// its goal 10 m away, and gets past a pedestrian who walks across its path without touching her.
+// The checkpoint before it reached the goal too but touched the walker in 6 of 8 seeds; the one
+// before that wandered near its start.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "harness/episode.h"
 #include "harness_test_util.h"
@@ -30,6 +32,44 @@ TEST(SageClosedLoopTest, ShippedCheckpointDrivesToItsGoal) {
     EXPECT_LT(m.time_to_goal, 20.0);
     EXPECT_LT(m.path_length, 1.3 * 9.5);  // about the straight line (the goal counts at 0.5 m)
   }
+}
+
+// A walker crosses the robot's straight path at x = 0, from y = -5.5 at 1 m/s (replayed, so she
+// does not avoid the robot): left alone, the robot at its 1 m/s would meet her there. Over eight
+// seeds SAGE must reach the goal without an at-fault contact in at least six (the shipped model:
+// seven, one contact), and keep more than 0.7 m from her centre in the median (contact is at
+// about 0.6 m: her 0.2 m radius and the robot's 0.39 m circle).
+TEST(SageClosedLoopTest, ShippedCheckpointPassesAPedestrianCrossingItsPath) {
+  SagePlannerConfig config;
+  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
+  SagePlanner sage(config);
+  Scenario s = testing::OpenScenario();
+  s.duration = 25.0;
+  EntitySpec walker;
+  walker.name = "walker";
+  walker.role = Role::kPha;
+  TimedTrajectory path;
+  path.t0 = 0.0;
+  path.dt = 0.4;
+  for (int k = 0; k <= 60; ++k) path.points.emplace_back(0.0, -5.5 + 0.4 * k);
+  walker.trajectory = path;
+  s.entities.push_back(walker);
+  int clean = 0;
+  std::vector<double> clearances;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    s.seed = seed;
+    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir("sage_walker"));
+    ASSERT_FALSE(r.failed) << r.failure;
+    const RobotMetrics& m = r.robots[0];
+    clean += m.success() ? 1 : 0;
+    clearances.push_back(m.min_entity_distance);
+    RecordProperty("seed_" + std::to_string(seed), std::string(m.success() ? "success" : "fail") +
+                                                       " clearance " +
+                                                       std::to_string(m.min_entity_distance));
+  }
+  EXPECT_GE(clean, 6);
+  std::sort(clearances.begin(), clearances.end());
+  EXPECT_GT(0.5 * (clearances[3] + clearances[4]), 0.7);
 }
 
 }  // namespace
