@@ -5,8 +5,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   sage::fuzz::ExpectAcceptedOrRefused([&] {
-    sage::TrainConfigFromJson(
-        sage::ParseJsonDocument(sage::fuzz::Text(data, size), "fuzz.json"), "fuzz.json");
+    sage::TrainConfigFromJson(sage::ParseJsonDocument(sage::fuzz::Text(data, size), "fuzz.json"),
+                              "fuzz.json");
   });
   return 0;
 }

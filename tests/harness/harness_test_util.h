@@ -58,17 +58,25 @@ inline Scenario OpenScenario() {
   return s;
 }
 
-// A pedestrian walking head-on at the robot of OpenScenario, replayed (it does not react).
-inline EntitySpec HeadOnPedestrian() {
+// A pedestrian replayed (she does not react) from `start` at `velocity` for `steps` 0.4 s steps.
+inline EntitySpec ReplayedPedestrian(const Eigen::Vector2d& start, const Eigen::Vector2d& velocity,
+                                     int steps) {
   EntitySpec e;
   e.name = "walker";
   e.role = Role::kPha;
   TimedTrajectory t;
   t.t0 = 0.0;
   t.dt = 0.4;
-  for (int i = 0; i <= 40; ++i) t.points.emplace_back(5.0 - 0.4 * i, 0.0);  // 1 m/s toward -x
+  for (int k = 0; k <= steps; ++k) t.points.push_back(start + 0.4 * k * velocity);
   e.trajectory = t;
   return e;
 }
+
+// A pedestrian walking head-on at the robot of OpenScenario at 1 m/s, from (5, 0).
+inline EntitySpec HeadOnPedestrian() { return ReplayedPedestrian({5.0, 0.0}, {-1.0, 0.0}, 40); }
+
+// A pedestrian crossing the path of OpenScenario's robot at x = 0, from y = -5.5 at 1 m/s for
+// 24 s: left alone, the robot at 1 m/s meets her there.
+inline EntitySpec CrossingPedestrian() { return ReplayedPedestrian({0.0, -5.5}, {0.0, 1.0}, 60); }
 
 }  // namespace sage::testing

@@ -45,15 +45,7 @@ TEST(SageClosedLoopTest, ShippedCheckpointPassesAPedestrianCrossingItsPath) {
   SagePlanner sage(config);
   Scenario s = testing::OpenScenario();
   s.duration = 25.0;
-  EntitySpec walker;
-  walker.name = "walker";
-  walker.role = Role::kPha;
-  TimedTrajectory path;
-  path.t0 = 0.0;
-  path.dt = 0.4;
-  for (int k = 0; k <= 60; ++k) path.points.emplace_back(0.0, -5.5 + 0.4 * k);
-  walker.trajectory = path;
-  s.entities.push_back(walker);
+  s.entities.push_back(testing::CrossingPedestrian());
   int clean = 0;
   std::vector<double> clearances;
   for (uint64_t seed = 1; seed <= 8; ++seed) {
