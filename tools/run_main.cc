@@ -165,6 +165,10 @@ int main(int argc, char** argv) {
                  "Social Force: a stalled robot this close to a stalled robot of lower index "
                  "backs off (m, 0: off)")
       ->capture_default_str();
+  app.add_option("--sf-yield-passage-width", options.social_force.yield_passage_width,
+                 "Social Force: ... only where the passage between them is narrower than this "
+                 "(m, 0: anywhere)")
+      ->capture_default_str();
   auto* seed_option =
       app.add_option("--seed", seed, "episode seed (default: the scenario's)")->check(sage::Seed());
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's)")

@@ -193,10 +193,39 @@ bool Layout::IsFree(const Eigen::Vector2d& p, double radius) const {
   return Clearance(p) >= radius;
 }
 
-double Layout::Clearance(const Eigen::Vector2d& p) const {
+double Layout::Clearance(const Eigen::Vector2d& p) const { return sage::Clearance(obstacles, p); }
+
+double Clearance(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Obstacle& o : obstacles) best = std::min(best, SignedDistance(o, p));
   return best;
+}
+
+double FreeWidthAcross(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p,
+                       const Eigen::Vector2d& across, double cap) {
+  if (Clearance(obstacles, p) <= 0.0) return 0.0;
+  // Sphere tracing: the clearance is a safe step, so each ray stops within 1 mm of the first
+  // surface it meets; the iteration cap bounds grazing rays that creep along a wall.
+  const auto ray = [&](const Eigen::Vector2d& direction) {
+    double t = 0.0;
+    for (int i = 0; i < 256 && t < cap; ++i) {
+      const double d = Clearance(obstacles, p + t * direction);
+      if (d < 1e-3) break;
+      t += d;
+    }
+    return std::min(t, cap);
+  };
+  return ray(across) + ray(-across);
+}
+
+double PassageWidth(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p, double cap) {
+  double narrowest = 2.0 * cap;
+  for (int k = 0; k < 12 && narrowest > 0.0; ++k) {
+    const double angle = k * M_PI / 12.0;
+    narrowest =
+        std::min(narrowest, FreeWidthAcross(obstacles, p, {std::cos(angle), std::sin(angle)}, cap));
+  }
+  return narrowest;
 }
 
 Layout MakeLayout(const LayoutSpec& spec) {

@@ -40,6 +40,20 @@ struct Obstacle {
 // Signed distance from p to the obstacle boundary (negative inside).
 double SignedDistance(const Obstacle& obstacle, const Eigen::Vector2d& p);
 
+// Smallest signed distance from p to any of the obstacles (+infinity when there are none).
+double Clearance(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p);
+
+// The free width across p along the unit direction `across`: the distance from the first
+// obstacle hit along -across to the first along +across, each ray capped at `cap` (so the result
+// is at most 2 cap). 0 when p lies inside an obstacle. Tells a passage from open floor.
+double FreeWidthAcross(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p,
+                       const Eigen::Vector2d& across, double cap);
+
+// The narrowest free chord through p: the smallest FreeWidthAcross over 12 directions 15 degrees
+// apart (the axes among them), so a door or gap reads as its width from any point in it, whatever
+// the direction from which it is approached. 0 inside an obstacle; at most 2 cap.
+double PassageWidth(const std::vector<Obstacle>& obstacles, const Eigen::Vector2d& p, double cap);
+
 // Parameters of a layout; zero means "the default of this layout type".
 struct LayoutSpec {
   LayoutType type = LayoutType::kOpen;

@@ -69,9 +69,7 @@ TableCellRunner::TableCellRunner(TableCellRunnerOptions options) : options_(std:
 const std::vector<SceneWindow>& TableCellRunner::DatasetWindows(const json& data) {
   const std::string key = DatasetKey(data);
   if (const auto it = datasets_.find(key); it != datasets_.end()) return it->second;
-  DatasetSpec spec = ParseDatasetSource(data["dataset"].get<std::string>());
-  spec.roles = *ParsePseudoRoleStrategy(data["pseudo_roles"].get<std::string>());
-  spec.num_robots = data["num_robots"];
+  const DatasetSpec spec = TablePartDataset(data);
   ValidateSpec(spec);
   CacheOptions cache;
   cache.cache_dir = options_.cache_dir;

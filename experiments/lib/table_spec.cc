@@ -337,15 +337,20 @@ std::string CellKey(const json& cell_config) {
   return "c" + Sha256Hex(cell_config.dump()).substr(0, 16);
 }
 
+DatasetSpec TablePartDataset(const json& data) {
+  DatasetSpec dataset = ParseDatasetSource(data["dataset"].get<std::string>());
+  dataset.roles = *ParsePseudoRoleStrategy(data["pseudo_roles"].get<std::string>());
+  dataset.num_robots = data["num_robots"];
+  return dataset;
+}
+
 void PinTableInputs(TableSpec& spec, const std::string& data_root) {
   std::map<std::string, std::string> data_hashes, checkpoint_hashes;  // each input hashed once
   for (TableRow& row : spec.rows) {
     for (json& part : row.parts) {
       json& data = part["data"];
       if (data.value("source", "") == "dataset") {
-        DatasetSpec dataset = ParseDatasetSource(data["dataset"].get<std::string>());
-        dataset.roles = *ParsePseudoRoleStrategy(data["pseudo_roles"].get<std::string>());
-        dataset.num_robots = data["num_robots"];
+        const DatasetSpec dataset = TablePartDataset(data);
         const std::string id = data.dump();
         auto it = data_hashes.find(id);
         if (it == data_hashes.end()) {

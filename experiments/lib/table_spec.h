@@ -11,6 +11,7 @@
 
 #include "common/input_error.h"
 #include "experiments/lib/shard_runner.h"
+#include "sage_core/data/dataset_spec.h"
 
 namespace sage {
 
@@ -74,6 +75,10 @@ TableSpec ParseTableSpec(const nlohmann::json& json, const std::string& what,
 // The key of a cell: the first 16 hex digits of the SHA-256 of its config's JSON text (keys
 // sorted), so that rows and tables with the same cell share one result.
 std::string CellKey(const nlohmann::json& cell_config);
+
+// The recorded dataset a part's "data" object names (source "dataset": dataset, pseudo_roles,
+// num_robots), as the cell runner loads it and as PinTableInputs hashes it.
+DatasetSpec TablePartDataset(const nlohmann::json& data);
 
 // Pins every part to the content of its inputs, so that a cell key (and a finished cell) covers
 // them: dataset parts get data.files_sha256 (DatasetCacheKey: the recordings' and auxiliary

@@ -159,6 +159,7 @@ SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : opti
   for (const auto& [value, field, hi] :
        {std::tuple{options_.yield_range, "yield_range", 20.0},
         std::tuple{options_.yield_distance, "yield_distance", 20.0},
+        std::tuple{options_.yield_passage_width, "yield_passage_width", 20.0},
         std::tuple{options_.yield_speed, "yield_speed", 5.0}}) {
     if (!std::isfinite(value) || value < 0.0 || value > hi) {
       throw std::invalid_argument(std::string("SocialForcePlanner: ") + field +
@@ -212,12 +213,25 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     const Eigen::Vector2d heading = agents[from].goal - agents[from].position;
     return heading.norm() > 1e-9 && line.dot(heading) > 0.5 * line.norm() * heading.norm();
   };
+  // A passage too narrow for both lies between them: the narrowest free chord through points
+  // 0.1 m apart on the line joining them (points inside a wall skipped) is below the threshold.
+  const auto narrow_between = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    if (options_.yield_passage_width <= 0.0) return true;
+    const int samples = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.1));
+    for (int i = 0; i <= samples; ++i) {
+      const Eigen::Vector2d p = a + (static_cast<double>(i) / samples) * (b - a);
+      const double width = PassageWidth(observation.obstacles, p, options_.yield_passage_width);
+      if (width > 0.0 && width < options_.yield_passage_width) return true;
+    }
+    return false;
+  };
   for (size_t r = 1; r < num_robots && options_.yield_range > 0.0; ++r) {
     if (!stalled[r]) continue;
     for (size_t q = 0; q < r; ++q) {
       const Eigen::Vector2d away = agents[r].position - agents[q].position;
       if (!stalled[q] || away.norm() > options_.yield_range || away.norm() < 1e-9) continue;
       if (!heads_towards(r, q) || !heads_towards(q, r)) continue;
+      if (!narrow_between(agents[q].position, agents[r].position)) continue;
       agents[r].goal = agents[r].position + options_.yield_distance * away.normalized();
       agents[r].desired_speed = options_.yield_speed;
       agents[r].stop_at_goal = true;

@@ -31,15 +31,21 @@ struct SocialForcePlannerOptions {
   double stall_entity_range_scale = 0.3;
   // Robot-robot deadlock (two robots face to face in a door too narrow for both, where the
   // forces balance): a stalled robot within yield_range of a stalled robot of lower index, the
-  // two heading for goals on each other's side, yields for this plan, backing yield_distance
-  // away from it instead of heading for its goal, so the other passes. The team planner may order
-  // its own robots; entities are never asked to yield. yield_range 0 disables it, the default: it
-  // solves the doorway example (two robots meeting in its door), but on the embodied suite robots
-  // that yield in crowds time out more often than they deadlock (N_r = 3 success 0.88 / 0.75
-  // without, 0.79 / 0.65 with, controlled / SocialGym-style; docs/EMBODIED.md).
+  // two heading for goals on each other's side with a passage narrower than
+  // yield_passage_width between them (the narrowest free chord on the line joining them, from
+  // the observation's obstacles), yields for this plan, backing yield_distance away from it
+  // instead of heading for its goal, so the other passes. The team planner may order its own
+  // robots; entities are never asked to yield. yield_range 0 disables it, the default: 2 solves
+  // the doorway example (two robots meeting in its 1.2 m door), but on the embodied suite at
+  // N_r = 3 (controlled / SocialGym-style, seeds 0-15) success is 0.88 / 0.75 without yielding,
+  // 0.81 / 0.71 yielding in passages and 0.79 / 0.65 anywhere (yield_passage_width 0): three
+  // robots and a crowd in the bottleneck's gap back off into each other (docs/EMBODIED.md).
   double yield_range = 0.0;     // m between the robots' centres
   double yield_distance = 2.0;  // m backed off
-  double yield_speed = 0.5;     // m/s while backing off
+  // m: two robots (circles of 0.78 m) with their margins pass in 2 m (the bottleneck's gap is 1.6
+  // m, the hallway 3 m, the corridor and the intersection's roads 4 m)
+  double yield_passage_width = 2.0;
+  double yield_speed = 0.5;  // m/s while backing off
   // Headway: in the roll-out a robot that has not stalled closes on an entity ahead of it (one
   // not walking towards it) no faster than it could still stop short of it if the entity stopped
   // dead, after a reaction time of one replanning period. The social force alone follows a

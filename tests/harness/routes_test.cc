@@ -67,6 +67,8 @@ TEST(RoutesEpisodeTest, BaselinesFollowTheRouteThroughTheGapAndTheDoor) {
 // face in the 1.2 m door, where the forces balance; the robot of higher index backs off and both
 // arrive without an at-fault contact. Without yielding both stall in the door.
 TEST(RoutesEpisodeTest, SocialForceSolvesTheDoorwayAndBottleneckExamples) {
+  // With robots yielding in passages too narrow for both (--sf-yield-range 2); without (the
+  // default) the two robots that meet in the doorway's door deadlock.
   for (const std::string name : {"doorway", "bottleneck"}) {
     const Scenario scenario =
         LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/" + name + ".json");

@@ -157,6 +157,39 @@ TEST(LayoutTest, ClearanceOfHandPickedPoints) {
   EXPECT_DOUBLE_EQ(crowd.Clearance({11.0, 0.0}), 1.0);
 }
 
+TEST(LayoutTest, FreeWidthAcrossTellsTheDoorFromTheRoom) {
+  const Layout doorway = Make(LayoutType::kDoorway);  // a 1.2 m door in the wall at x = 0
+  const Eigen::Vector2d up(0.0, 1.0);
+  EXPECT_NEAR(FreeWidthAcross(doorway.obstacles, {0.0, 0.0}, up, 5.0), 1.2, 2e-3);
+  EXPECT_NEAR(FreeWidthAcross(doorway.obstacles, {0.05, 0.3}, up, 5.0), 1.2, 2e-3);
+  EXPECT_NEAR(FreeWidthAcross(doorway.obstacles, {-3.0, 0.0}, up, 10.0), 10.0, 2e-3);  // room
+  EXPECT_DOUBLE_EQ(FreeWidthAcross(doorway.obstacles, {-3.0, 0.0}, up, 2.0), 4.0);     // capped
+  EXPECT_DOUBLE_EQ(FreeWidthAcross(doorway.obstacles, {0.0, 2.0}, up, 5.0), 0.0);  // in the wall
+  // Across the door's axis the width runs from wall to wall of the arena, capped.
+  EXPECT_DOUBLE_EQ(FreeWidthAcross(doorway.obstacles, {0.0, 0.0}, {1.0, 0.0}, 3.0), 6.0);
+
+  const Layout hallway = Make(LayoutType::kHallway);
+  EXPECT_NEAR(FreeWidthAcross(hallway.obstacles, {2.0, 1.0}, up, 5.0), 3.0, 2e-3);
+  const Eigen::Vector2d diagonal = Eigen::Vector2d(1.0, 1.0).normalized();
+  EXPECT_NEAR(FreeWidthAcross(hallway.obstacles, {2.0, 0.0}, diagonal, 5.0), 3.0 * std::sqrt(2.0),
+              3e-3);
+  EXPECT_DOUBLE_EQ(FreeWidthAcross({}, {0.0, 0.0}, up, 1.5), 3.0);  // nothing to hit
+}
+
+TEST(LayoutTest, PassageWidthIsTheNarrowestChord) {
+  const Layout doorway = Make(LayoutType::kDoorway);
+  // Anywhere in the door, whatever the line two robots meet along (a tilted chord through the
+  // 0.2 m thick wall's edge can miss it).
+  EXPECT_NEAR(PassageWidth(doorway.obstacles, {0.0, 0.0}, 5.0), 1.2, 2e-3);
+  EXPECT_NEAR(PassageWidth(doorway.obstacles, {-0.08, 0.5}, 5.0), 1.2, 2e-3);
+  EXPECT_DOUBLE_EQ(PassageWidth(doorway.obstacles, {-5.0, 0.0}, 2.0), 4.0);  // mid-room, capped
+  EXPECT_DOUBLE_EQ(PassageWidth(doorway.obstacles, {0.0, 3.0}, 2.0), 0.0);   // in the wall
+  const Layout hallway = Make(LayoutType::kHallway);
+  EXPECT_NEAR(PassageWidth(hallway.obstacles, {2.0, 0.7}, 5.0), 3.0, 2e-3);
+  const Layout corridor = Make(LayoutType::kCorridor);
+  EXPECT_NEAR(PassageWidth(corridor.obstacles, {0.0, 0.0}, 5.0), 4.0, 2e-3);
+}
+
 TEST(LayoutTest, IsFreeNeedsTheWholeDiscInsideTheArenaAndClearOfWalls) {
   const Layout bottleneck = Make(LayoutType::kBottleneck);
   EXPECT_TRUE(bottleneck.IsFree({0.0, 0.0}, 0.7));    // fits through the 1.6 m gap
