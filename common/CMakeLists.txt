@@ -9,6 +9,7 @@ add_library(sage_common
   json_document.cc
   json_reader.cc
   number_format.cc
+  output_folder.cc
   proportion_interval.cc
 )
 target_include_directories(sage_common PUBLIC ${PROJECT_SOURCE_DIR}

@@ -14,6 +14,7 @@
 #include "experiments/lib/table_cell.h"
 #include "experiments/lib/table_report.h"
 #include "experiments/lib/table_spec.h"
+#include "sage_core/planners/sage_planner.h"
 #include "sage_core/runtime.h"
 
 namespace {
@@ -45,8 +46,11 @@ int main(int argc, char** argv) {
                  "where cells/<key>.json live (default --out); tables may share one");
   app.add_option("--shard", shard_text, "run only shard i of N (i/N); merge later with --merge");
   app.add_flag("--merge", merge_only, "do not run cells: collect finished cells and write");
-  app.add_option("--subset", overrides.subset, "windows per cell (every k-th; overrides config)");
-  app.add_option("--samples", overrides.num_samples, "SAGE samples per plan (overrides config)");
+  // 0 would read as "not given" below (TableOverrides), so only values that override are taken.
+  app.add_option("--subset", overrides.subset, "windows per cell (every k-th; overrides config)")
+      ->check(CLI::Range(1, 100000000));
+  app.add_option("--samples", overrides.num_samples, "SAGE samples per plan (overrides config)")
+      ->check(CLI::Range(1, sage::kMaxPlanSamples));
   app.add_option("--checkpoint", checkpoint_overrides, "KEY=PATH: replace a table checkpoint");
   app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
       ->check(sage::ThreadCount());
@@ -73,6 +77,9 @@ int main(int argc, char** argv) {
     const bool is_path = table.find('/') != std::string::npos ||
                          (table.size() > 5 && table.substr(table.size() - 5) == ".json");
     const std::string spec_path = is_path ? table : config_dir + "/" + table + ".json";
+    // The command line first: a bad --shard is reported before the data are hashed.
+    const sage::ShardSpec shard =
+        shard_text.empty() ? sage::ShardSpec{} : sage::ParseShard(shard_text);
     sage::TableSpec spec = sage::LoadTableSpec(spec_path, overrides);
     sage::PinTableInputs(spec, runner_options.data_root);
     const sage::RuntimeReport runtime = sage::ConfigureRuntime(threads);
@@ -81,8 +88,6 @@ int main(int argc, char** argv) {
     if (cells_dir.empty()) cells_dir = out_dir;
 
     if (!merge_only) {
-      const sage::ShardSpec shard =
-          shard_text.empty() ? sage::ShardSpec{} : sage::ParseShard(shard_text);
       sage::TableCellRunner runner(runner_options);
       sage::ShardRunOptions options;
       options.out_dir = cells_dir;

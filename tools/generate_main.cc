@@ -18,6 +18,8 @@
 #include "common/atomic_file.h"
 #include "common/command_line.h"
 #include "common/duration_text.h"
+#include "common/input_error.h"
+#include "common/output_folder.h"
 #include "sage_core/sim/episode_generator.h"
 #include "world/scenario.h"
 
@@ -128,8 +130,9 @@ int Run(int argc, char** argv) {
   const sage::EpisodeGenerator generator(config);
 
   namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
-  if (scenario_files > 0) fs::create_directories(fs::path(out_dir) / "scenarios");
+  sage::CreateOutputFolder(out_dir, "--out");
+  if (scenario_files > 0)
+    sage::CreateOutputFolder((fs::path(out_dir) / "scenarios").string(), "--out");
   const std::string stem = set_name + "_" + split_name + "_seed" + std::to_string(seed);
   const fs::path final_path = fs::path(out_dir) / (stem + ".jsonl");
   const fs::path temp_path = fs::path(out_dir) / ("." + stem + ".jsonl.tmp");
@@ -214,6 +217,9 @@ int main(int argc, char** argv) {
   try {
     return Run(argc, argv);
   } catch (const UsageError& e) {
+    std::cerr << "sage_generate: " << e.what() << "\n";
+    return 2;
+  } catch (const sage::InputError& e) {
     std::cerr << "sage_generate: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

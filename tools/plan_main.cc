@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   std::string checkpoint, scene, out, planner_config;
   uint64_t seed = 1;
   int threads = 0, samples = 0, stride = 0;
-  double lambda = -1.0;
+  double lambda = 0.0;
   bool unguided = false, two_stage = false, also_unguided = false;
   app.add_option("--checkpoint", checkpoint, "SAGE checkpoint")->required();
   app.add_option("--scene", scene, "scene JSON (PLAN_FORMAT.md)")->required();
@@ -25,9 +25,12 @@ int main(int argc, char** argv) {
   app.add_option("--planner-config", planner_config, "SagePlannerConfig JSON (switches, weights)");
   app.add_option("--seed", seed, "sampling seed")->check(sage::Seed());
   app.add_option("--threads", threads, "CPU threads (0: all cores)")->check(sage::ThreadCount());
-  app.add_option("--samples", samples, "N_samp (default 20)");
-  app.add_option("--stride", stride, "sampling stride s (default 10)");
-  app.add_option("--lambda", lambda, "guidance strength");
+  // Given values always reach the planner, which rejects those out of range (0 samples used to
+  // mean "the default" silently).
+  CLI::Option* samples_option = app.add_option("--samples", samples, "N_samp (default 20)");
+  CLI::Option* stride_option = app.add_option("--stride", stride, "sampling stride s (default 10)");
+  CLI::Option* lambda_option =
+      app.add_option("--lambda", lambda, "guidance strength")->check(sage::NonNegativeFinite());
   app.add_flag("--unguided", unguided, "no guidance");
   app.add_flag("--two-stage", two_stage, "entities first and frozen, then robots");
   app.add_flag("--also-unguided", also_unguided, "also report the unguided samples");
@@ -39,9 +42,9 @@ int main(int argc, char** argv) {
       config = sage::SagePlannerConfigFromJson(sage::ReadJsonFile(planner_config), planner_config);
     }
     config.checkpoint = checkpoint;
-    if (samples > 0) config.num_samples = samples;
-    if (stride > 0) config.stride = stride;
-    if (lambda >= 0.0) config.guidance.lambda = lambda;
+    if (*samples_option) config.num_samples = samples;
+    if (*stride_option) config.stride = stride;
+    if (*lambda_option) config.guidance.lambda = lambda;
     if (unguided) config.guided = false;
     if (two_stage) config.two_stage = true;
     if (also_unguided) config.compute_unguided = true;

@@ -9,6 +9,7 @@
 #include "common/command_line.h"
 #include "common/git_revision.h"
 #include "common/json_reader.h"
+#include "common/output_folder.h"
 #include "sage_core/model/checkpoint.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/trainer.h"
@@ -76,8 +77,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
       ->check(sage::ThreadCount());
   app.add_option("--data-root", data_root, "overrides data.data_root");
-  app.add_option("--epochs", epochs, "overrides epochs");
-  app.add_option("--stop-after-steps", stop_after, "stop (checkpointed) after this many steps");
+  CLI::Option* epochs_option =
+      app.add_option("--epochs", epochs, "overrides epochs")->check(CLI::Range(1, 1000000));
+  app.add_option("--stop-after-steps", stop_after, "stop (checkpointed) after this many steps")
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
   app.add_flag("--no-resume", no_resume,
                "start afresh even when the run directory has a checkpoint");
   std::string export_path;
@@ -91,7 +94,7 @@ int main(int argc, char** argv) {
     sage::TrainConfig config =
         sage::TrainConfigFromJson(sage::ReadJsonFile(config_path), config_path);
     if (!data_root.empty()) config.data.data_root = data_root;
-    if (epochs > 0) config.epochs = epochs;
+    if (*epochs_option) config.epochs = epochs;
     std::cerr << "sage_train: " << runtime.summary() << ", git " << sage::GitRevision() << "\n";
     if (!export_path.empty()) {
       // The header keeps the training's own revision, step and epoch: what the file saw.
@@ -104,6 +107,8 @@ int main(int argc, char** argv) {
                 << " of " << config.epochs << ") of " << from << " to " << export_path << "\n";
       return 0;
     }
+    // Before the data: generating or loading it takes minutes.
+    sage::CreateOutputFolder(out_dir, "--out");
     sage::SimWindowSource sim;
 #ifdef SAGE_TRAIN_HAS_SIM
     sim = SimWindows;

@@ -318,15 +318,15 @@ TableSpec ParseTableSpec(const json& root, const std::string& what,
 }
 
 nlohmann::json ReadTableJson(const std::string& path, const std::string& what) {
-  ReadAs<TableError>([&] { CheckInputFile(path, kMaxTextInputBytes); });
-  std::ifstream in(path);
-  if (!in) throw TableError(path + ": cannot open the " + what);
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    std::string message = e.what();
-    throw TableError(path + ": not valid JSON: " + message.substr(0, message.find('\n')));
-  }
+  // The common reader: duplicate keys and non-finite numbers are refused (json::parse kept the
+  // last of two "subset" keys).
+  return ReadAs<TableError>([&] {
+    try {
+      return ReadJsonFile(path);
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (the " + what + ")");
+    }
+  });
 }
 
 TableSpec LoadTableSpec(const std::string& path, const TableOverrides& overrides) {

@@ -62,8 +62,8 @@ struct TableOverrides {
   std::string every_checkpoint;                    // non-empty: this file for every key
 };
 
-// The JSON document of a table definition or the paper values; TableError "<file>: cannot open
-// the <what>" or "<file>: not valid JSON: <why>".
+// The JSON document of a table definition or the paper values (ReadJsonFile: duplicate keys
+// refused); TableError "<file>: <why> (the <what>)".
 nlohmann::json ReadTableJson(const std::string& path, const std::string& what);
 
 // Reads a table definition; TableError "<file>: <field>: <problem>" on any bad field, unknown
