@@ -100,11 +100,16 @@ int main(int argc, char** argv) {
   app.add_flag("--two-stage", sage_options.two_stage, "SAGE two-stage variant");
   app.add_option("--selection", sage_options.selection,
                  "SAGE: which sample is executed (lowest_energy: the paper's; consistent: "
-                 "energy plus the deviation from the plan being executed)")
-      ->check(CLI::IsMember({"lowest_energy", "consistent"}))
+                 "energy plus the deviation from the plan being executed; progress: energy plus "
+                 "the change in distance to the local goal)")
+      ->check(CLI::IsMember({"lowest_energy", "consistent", "progress"}))
       ->capture_default_str();
   app.add_option("--consistency-weight", sage_options.consistency_weight,
                  "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")
+      ->check(sage::NonNegativeFinite())
+      ->capture_default_str();
+  app.add_option("--progress-weight", sage_options.progress_weight,
+                 "SAGE: weight of the change in goal distance (1/m) under --selection progress")
       ->check(sage::NonNegativeFinite())
       ->capture_default_str();
   app.add_option("--w-obs", sage_options.guidance.weights.w_obs,

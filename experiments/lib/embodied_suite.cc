@@ -229,6 +229,7 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
       s.Fail("selection", problem);
     }
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
+    s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
     s.RejectUnknown();
   }
   const bool wants_sdd =
@@ -299,6 +300,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.lambda = config.lambda;
             cell.selection = config.selection;
             cell.consistency_weight = config.consistency_weight;
+            cell.progress_weight = config.progress_weight;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
           cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
@@ -333,6 +335,7 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
     if (cell.selection != "lowest_energy") {
       j["selection"] = cell.selection;
       j["consistency_weight"] = cell.consistency_weight;
+      if (cell.selection == "progress") j["progress_weight"] = cell.progress_weight;
     }
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
@@ -369,6 +372,7 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
         f.Fail("selection", problem);
       }
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
+      f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }
     f.RejectUnknown();
@@ -442,6 +446,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.guidance.lambda = c.lambda;
     options.sage.selection = c.selection;
     options.sage.consistency_weight = c.consistency_weight;
+    options.sage.progress_weight = c.progress_weight;
   }
   Scenario scenario;
   try {

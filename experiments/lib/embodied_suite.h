@@ -58,6 +58,7 @@ struct EmbodiedSuiteConfig {
   double lambda = 0.05;
   std::string selection = "lowest_energy";  // SagePlannerConfig::selection
   double consistency_weight = 1.0;
+  double progress_weight = 1.0;
   double deadline = kStepDt;  // wall seconds before a plan counts as a miss
 };
 
@@ -95,6 +96,7 @@ struct EmbodiedCell {
   // suites from before the option keep their keys' results (absent means lowest energy).
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
+  double progress_weight = 1.0;  // written only under "progress", for the same reason
   std::string checkpoint_sha256;
 };
 

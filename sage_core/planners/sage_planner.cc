@@ -35,6 +35,10 @@ void ValidateSelection(const SagePlannerConfig& config) {
       config.consistency_weight > 1e6) {
     throw ModelError("SAGE planner: consistency_weight: must be in [0, 1e6]");
   }
+  if (!std::isfinite(config.progress_weight) || config.progress_weight < 0.0 ||
+      config.progress_weight > 1e6) {
+    throw ModelError("SAGE planner: progress_weight: must be in [0, 1e6]");
+  }
 }
 
 // C of SagePlannerConfig::selection: how far sample `sample` takes the robots from the plans they
@@ -48,6 +52,24 @@ double PlanDeviation(const Observation& observation, const JointSample& sample) 
     for (int t = 0; t < kPredSteps; ++t) {
       p += kStepDt * sample[j][t];
       sum += (p - robot.current_plan[t]).squaredNorm();
+    }
+  }
+  return sum / kPredSteps;
+}
+
+// P of SagePlannerConfig::selection: how much nearer sample `sample` takes the robots to their
+// local goals, the mean over the horizon of the change in distance summed over robots (m;
+// negative when they close in).
+double PlanProgress(const Observation& observation, const JointSample& sample) {
+  double sum = 0.0;
+  for (size_t j = 0; j < observation.robots.size() && j < sample.size(); ++j) {
+    const RobotObservation& robot = observation.robots[j];
+    const Eigen::Vector2d goal = robot.LocalOrFinalGoal();
+    const double start = (robot.position - goal).norm();
+    Eigen::Vector2d p = robot.position;
+    for (int t = 0; t < kPredSteps; ++t) {
+      p += kStepDt * sample[j][t];
+      sum += (p - goal).norm() - start;
     }
   }
   return sum / kPredSteps;
@@ -93,8 +115,8 @@ JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
 }  // namespace
 
 std::string SelectionRuleProblem(const std::string& rule) {
-  if (rule == "lowest_energy" || rule == "consistent") return "";
-  return "unknown rule '" + rule + "' (known: lowest_energy, consistent)";
+  if (rule == "lowest_energy" || rule == "consistent" || rule == "progress") return "";
+  return "unknown rule '" + rule + "' (known: lowest_energy, consistent, progress)";
 }
 
 nlohmann::json ToJson(const SagePlannerConfig& c) {
@@ -128,7 +150,8 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
           {"fixed_seed", c.fixed_seed},
           {"name", c.name},
           {"selection", c.selection},
-          {"consistency_weight", c.consistency_weight}};
+          {"consistency_weight", c.consistency_weight},
+          {"progress_weight", c.progress_weight}};
 }
 
 SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what) {
@@ -158,6 +181,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.String("name", c.name);
   f.String("selection", c.selection);
   f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
+  f.Double("progress_weight", c.progress_weight, 0.0, 1e6);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
   }
@@ -247,13 +271,13 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
         {term_a[s][0], term_a[s][1], term_a[s][2], term_a[s][3], term_a[s][4]});
   }
   const bool consistent = config_.selection == "consistent";
+  const bool progress = config_.selection == "progress";
   std::vector<double> score = plan.sample_energy;
   std::vector<double> deviation(S, 0.0);
-  if (consistent) {
-    for (int64_t s = 0; s < S; ++s) {
-      deviation[s] = PlanDeviation(observation, plan.robot_samples[s]);
-      score[s] += config_.consistency_weight * deviation[s];
-    }
+  for (int64_t s = 0; s < S && (consistent || progress); ++s) {
+    deviation[s] = consistent ? PlanDeviation(observation, plan.robot_samples[s])
+                              : PlanProgress(observation, plan.robot_samples[s]);
+    score[s] += (consistent ? config_.consistency_weight : config_.progress_weight) * deviation[s];
   }
   int best = 0;
   for (int s = 1; s < static_cast<int>(S); ++s) {
@@ -262,9 +286,10 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   plan.chosen_sample = best;
   plan.chosen = plan.robot_samples[best];
   char text[200];
-  if (consistent) {
-    std::snprintf(text, sizeof(text), "lowest J + %.3g C = %.4g + %.4g of %d %s samples",
-                  config_.consistency_weight, plan.sample_energy[best], deviation[best],
+  if (consistent || progress) {
+    std::snprintf(text, sizeof(text), "lowest J + %.3g %s = %.4g + %.4g of %d %s samples",
+                  consistent ? config_.consistency_weight : config_.progress_weight,
+                  consistent ? "C" : "P", plan.sample_energy[best], deviation[best],
                   static_cast<int>(S), config_.guided ? "guided" : "unguided");
   } else {
     std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d %s samples",

@@ -38,8 +38,13 @@ struct SagePlannerConfig {
   // J + consistency_weight * C, C = the mean over the horizon of sum_j |p_j^t - c_j^t|^2 (m^2),
   // c the robots' current plans (RobotObservation::current_plan; robots without one add 0).
   // Fresh samples every 0.4 s otherwise let the choice flip between passing left and right.
+  // "progress": argmin J + progress_weight * P, P = the sum over robots of the mean over the
+  // horizon of |p_j^t - g_j| - |p_j^0 - g_j| (m), g_j the robot's local goal (its final goal
+  // without a route): near a goal, where J_goal is small for every sample, it prefers the samples
+  // that close the distance over those that circle it.
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
+  double progress_weight = 1.0;
 };
 
 // Empty for a known SagePlannerConfig::selection rule, else "unknown rule '<rule>' (known: ...)"

@@ -150,7 +150,8 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
       R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
           "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
-            "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent)");
+            "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
+            "progress)");
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"consistency_weight": -1}})")
                 .rfind("suite.json: sage.consistency_weight: ", 0),
             0u);

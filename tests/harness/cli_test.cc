@@ -99,6 +99,8 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--selection nearest", "--selection"},
       {"--consistency-weight -1", "--consistency-weight"},
       {"--consistency-weight nan", "--consistency-weight"},
+      {"--progress-weight -0.5", "--progress-weight"},
+      {"--selection fastest", "--selection"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];

@@ -164,7 +164,8 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
     FAIL();
   } catch (const std::exception& e) {
     EXPECT_EQ(std::string(e.what()),
-              "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent)");
+              "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
+              "progress)");
   }
   EXPECT_THROW(SagePlannerConfigFromJson({{"consistency_weight", -1.0}}, "p"), std::exception);
   config.consistency_weight = std::nan("");
@@ -175,6 +176,47 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
   const SagePlannerConfig read = SagePlannerConfigFromJson(ToJson(round_trip), "x");
   EXPECT_EQ(read.selection, "consistent");
   EXPECT_EQ(read.consistency_weight, 2.5);
+}
+
+TEST(SagePlannerTest, ProgressSelectionPrefersTheSamplesThatCloseOnTheGoal) {
+  const Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
+  // Hand-computed P of every sample: the mean change in distance to each robot's goal, summed.
+  auto progress = [&](const JointSample& sample) {
+    double sum = 0.0;
+    for (size_t j = 0; j < o.robots.size(); ++j) {
+      const Eigen::Vector2d goal = o.robots[j].LocalOrFinalGoal();
+      const double start = (o.robots[j].position - goal).norm();
+      for (const Eigen::Vector2d& p : IntegratePositions(o.robots[j].position, sample[j])) {
+        sum += (p - goal).norm() - start;
+      }
+    }
+    return sum / kPredSteps;
+  };
+  SagePlannerConfig config;
+  const PlanSet paper = SmallPlanner(config).Plan(o, 9);
+  config.selection = "progress";
+  config.progress_weight = 1e6;  // progress alone decides
+  const PlanSet closing = SmallPlanner(config).Plan(o, 9);
+  ASSERT_EQ(closing.robot_samples.size(), paper.robot_samples.size());
+  int best = 0;
+  for (int s = 0; s < static_cast<int>(closing.robot_samples.size()); ++s) {
+    EXPECT_EQ(closing.sample_energy[s], paper.sample_energy[s]);  // the same samples
+    if (progress(closing.robot_samples[s]) < progress(closing.robot_samples[best])) best = s;
+  }
+  EXPECT_EQ(closing.chosen_sample, best);
+  EXPECT_NE(closing.choice.find("lowest J + 1e+06 P"), std::string::npos) << closing.choice;
+  config.progress_weight = 0.0;  // the paper's rule
+  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
+
+  EXPECT_THROW(SagePlannerConfigFromJson({{"progress_weight", -1.0}}, "p"), std::exception);
+  config.progress_weight = INFINITY;
+  EXPECT_THROW(SmallPlanner(config), ModelError);
+  SagePlannerConfig round_trip;
+  round_trip.selection = "progress";
+  round_trip.progress_weight = 0.25;
+  const SagePlannerConfig read = SagePlannerConfigFromJson(ToJson(round_trip), "x");
+  EXPECT_EQ(read.selection, "progress");
+  EXPECT_EQ(read.progress_weight, 0.25);
 }
 
 // One robot at rest at (0, 0) heading for (4, 0) along a wall whose face is 0.5 m to its left
