@@ -273,11 +273,13 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   const bool consistent = config_.selection == "consistent";
   const bool progress = config_.selection == "progress";
   std::vector<double> score = plan.sample_energy;
-  std::vector<double> deviation(S, 0.0);
+  // The rule's own term, C or P, added to J with its weight.
+  std::vector<double> term(S, 0.0);
+  const double weight = consistent ? config_.consistency_weight : config_.progress_weight;
   for (int64_t s = 0; s < S && (consistent || progress); ++s) {
-    deviation[s] = consistent ? PlanDeviation(observation, plan.robot_samples[s])
-                              : PlanProgress(observation, plan.robot_samples[s]);
-    score[s] += (consistent ? config_.consistency_weight : config_.progress_weight) * deviation[s];
+    term[s] = consistent ? PlanDeviation(observation, plan.robot_samples[s])
+                         : PlanProgress(observation, plan.robot_samples[s]);
+    score[s] += weight * term[s];
   }
   int best = 0;
   for (int s = 1; s < static_cast<int>(S); ++s) {
@@ -287,10 +289,9 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   plan.chosen = plan.robot_samples[best];
   char text[200];
   if (consistent || progress) {
-    std::snprintf(text, sizeof(text), "lowest J + %.3g %s = %.4g + %.4g of %d %s samples",
-                  consistent ? config_.consistency_weight : config_.progress_weight,
-                  consistent ? "C" : "P", plan.sample_energy[best], deviation[best],
-                  static_cast<int>(S), config_.guided ? "guided" : "unguided");
+    std::snprintf(text, sizeof(text), "lowest J + %.3g %s = %.4g + %.4g of %d %s samples", weight,
+                  consistent ? "C" : "P", plan.sample_energy[best], term[best], static_cast<int>(S),
+                  config_.guided ? "guided" : "unguided");
   } else {
     std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d %s samples",
                   plan.sample_energy[best], static_cast<int>(S),
