@@ -51,6 +51,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000000));
   app.add_option("--samples", overrides.num_samples, "SAGE samples per plan (overrides config)")
       ->check(CLI::Range(1, sage::kMaxPlanSamples));
+  app.add_option("--stride", overrides.stride, "SAGE reverse stride (overrides config)")
+      ->check(CLI::Range(1, sage::kMaxPlanStride));
+  app.add_option("--sampler", overrides.sampler, "SAGE reverse update: spec or ddim")
+      ->check(CLI::IsMember({"spec", "ddim"}));
+  app.add_option("--precision", overrides.precision, "SAGE denoiser projections: float32 or bf16")
+      ->check(CLI::IsMember({"float32", "bf16"}));
   app.add_option("--checkpoint", checkpoint_overrides, "KEY=PATH: replace a table checkpoint");
   app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
       ->check(sage::ThreadCount());

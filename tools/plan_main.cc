@@ -31,6 +31,12 @@ int main(int argc, char** argv) {
   CLI::Option* stride_option = app.add_option("--stride", stride, "sampling stride s (default 10)");
   CLI::Option* lambda_option =
       app.add_option("--lambda", lambda, "guidance strength")->check(sage::NonNegativeFinite());
+  std::string precision;
+  app.add_option("--precision", precision, "denoiser projections: float32 (default) or bf16")
+      ->check(CLI::IsMember({"float32", "bf16"}));
+  std::string sampler;
+  app.add_option("--sampler", sampler, "reverse update: spec (default) or ddim")
+      ->check(CLI::IsMember({"spec", "ddim"}));
   app.add_flag("--unguided", unguided, "no guidance");
   app.add_flag("--two-stage", two_stage, "entities first and frozen, then robots");
   app.add_flag("--also-unguided", also_unguided, "also report the unguided samples");
@@ -45,6 +51,8 @@ int main(int argc, char** argv) {
     if (*samples_option) config.num_samples = samples;
     if (*stride_option) config.stride = stride;
     if (*lambda_option) config.guidance.lambda = lambda;
+    if (!precision.empty()) config.precision = sage::ParseGemmPrecision(precision, "--precision");
+    if (!sampler.empty()) config.sampler = sage::ParseReverseUpdate(sampler, "--sampler");
     if (unguided) config.guided = false;
     if (two_stage) config.two_stage = true;
     if (also_unguided) config.compute_unguided = true;

@@ -17,6 +17,7 @@
 #include "harness/mujoco_handles.h"
 #include "harness/plan_file.h"
 #include "harness/recording_hook.h"
+#include "sage_core/model/gemm_precision.h"
 #include "sage_core/planners/planner_registry.h"
 #include "sage_core/runtime.h"
 #include "world/scenario.h"
@@ -98,6 +99,17 @@ int main(int argc, char** argv) {
   app.add_option("--stride", sage_options.stride, "SAGE reverse-diffusion stride")
       ->capture_default_str();
   app.add_flag("--two-stage", sage_options.two_stage, "SAGE two-stage variant");
+  std::string precision = "float32";
+  app.add_option("--precision", precision,
+                 "SAGE denoiser projections: float32, or bf16 (faster on CPUs with AMX or "
+                 "AVX-512 BF16; float32 elsewhere)")
+      ->check(CLI::IsMember({"float32", "bf16"}))
+      ->capture_default_str();
+  std::string sampler = "spec";
+  app.add_option("--sampler", sampler,
+                 "SAGE reverse update: spec (SPEC section 5, fresh noise) or ddim (deterministic)")
+      ->check(CLI::IsMember({"spec", "ddim"}))
+      ->capture_default_str();
   app.add_option("--selection", sage_options.selection,
                  "SAGE: which sample is executed (lowest_energy: the paper's; consistent: "
                  "energy plus the deviation from the plan being executed; progress: energy plus "
@@ -226,6 +238,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   sage_options.compute_unguided = unguided;
+  sage_options.precision = sage::ParseGemmPrecision(precision, "--precision");
+  sage_options.sampler = sage::ParseReverseUpdate(sampler, "--sampler");
   if (no_obs) sage_options.guidance.weights.use_obs = false;
 
   try {

@@ -230,6 +230,10 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     }
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
+    s.String("precision", c.precision);
+    if (c.precision != "float32" && c.precision != "bf16") {
+      s.Fail("precision", "unknown precision '" + c.precision + "' (known: float32, bf16)");
+    }
     s.RejectUnknown();
   }
   const bool wants_sdd =
@@ -301,6 +305,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.selection = config.selection;
             cell.consistency_weight = config.consistency_weight;
             cell.progress_weight = config.progress_weight;
+            cell.precision = config.precision;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
           cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
@@ -337,6 +342,7 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
       j["consistency_weight"] = cell.consistency_weight;
       if (cell.selection == "progress") j["progress_weight"] = cell.progress_weight;
     }
+    if (cell.precision != "float32") j["precision"] = cell.precision;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
   return j;
@@ -373,6 +379,10 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       }
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
+      f.String("precision", cell.precision);
+      if (cell.precision != "float32" && cell.precision != "bf16") {
+        f.Fail("precision", "unknown precision '" + cell.precision + "' (known: float32, bf16)");
+      }
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }
     f.RejectUnknown();
@@ -447,6 +457,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.selection = c.selection;
     options.sage.consistency_weight = c.consistency_weight;
     options.sage.progress_weight = c.progress_weight;
+    options.sage.precision = ParseGemmPrecision(c.precision, "cell " + cell.key);
   }
   Scenario scenario;
   try {

@@ -59,7 +59,8 @@ struct EmbodiedSuiteConfig {
   std::string selection = "lowest_energy";  // SagePlannerConfig::selection
   double consistency_weight = 1.0;
   double progress_weight = 1.0;
-  double deadline = kStepDt;  // wall seconds before a plan counts as a miss
+  std::string precision = "float32";  // SagePlannerConfig::precision: "float32" or "bf16"
+  double deadline = kStepDt;          // wall seconds before a plan counts as a miss
 };
 
 // Throws EmbodiedConfigError. Unknown keys are refused (a typo must not silently mean default).
@@ -96,7 +97,8 @@ struct EmbodiedCell {
   // suites from before the option keep their keys' results (absent means lowest energy).
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
-  double progress_weight = 1.0;  // written only under "progress", for the same reason
+  double progress_weight = 1.0;       // written only under "progress", for the same reason
+  std::string precision = "float32";  // written only when "bf16", for the same reason
   std::string checkpoint_sha256;
 };
 

@@ -120,6 +120,13 @@ json ResolvePlanner(json planner, const json& data, const TableSpec& spec,
   planner["checkpoint_key"] = key;
   if (overrides.num_samples > 0) planner["num_samples"] = overrides.num_samples;
   if (overrides.stride > 0) planner["stride"] = overrides.stride;
+  // Only when not the default, as SagePlannerConfig's JSON: default runs keep their cells' keys.
+  if (!overrides.sampler.empty() && overrides.sampler != "spec") {
+    planner["sampler"] = overrides.sampler;
+  }
+  if (!overrides.precision.empty() && overrides.precision != "float32") {
+    planner["precision"] = overrides.precision;
+  }
   // Validate every SAGE option now rather than in the middle of a run.
   json sage_options = planner;
   sage_options.erase("name");

@@ -58,6 +58,8 @@ struct TableOverrides {
   int subset = 0;                                  // > 0: windows per part
   int num_samples = 0;                             // > 0: SAGE samples
   int stride = 0;                                  // > 0: SAGE reverse stride
+  std::string sampler;                             // non-empty: SAGE reverse update
+  std::string precision;                           // non-empty: SAGE GEMM precision
   std::map<std::string, std::string> checkpoints;  // replaces the table's entries
   std::string every_checkpoint;                    // non-empty: this file for every key
 };

@@ -31,6 +31,7 @@ DenoiserContext DenoiserContext::Repeat(int64_t times) const {
   out.own_tokens = RepeatRows(own_tokens, times);
   out.agent_role = RepeatRows(agent_role, times);
   if (agent_bias.defined()) out.agent_bias = RepeatRows(agent_bias, times);
+  out.precision = precision;
   return out;
 }
 
@@ -140,7 +141,9 @@ torch::Tensor DenoiserLayerImpl::ForwardFused(const torch::Tensor& x_in,
                   static_cast<float>(ln.options.eps()), pn);
   };
   // out [R, n] = in [R, k] W^T, or out += in W^T when `residual`.
+  const bool bf16 = context.precision == GemmPrecision::kBfloat16;
   auto project = [&](torch::nn::LinearImpl& layer, const float* in, float* out, bool residual) {
+    if (bf16) return bf16_.Apply(layer.weight, in, R, out, residual);
     const torch::Tensor w = layer.weight.contiguous();  // [n, k], row-major
     const int64_t n = w.size(0), k = w.size(1);
     Sgemm(R, n, k, 1.0f, {in, false, k}, {w.data_ptr<float>(), true, k}, residual ? 1.0f : 0.0f,

@@ -8,6 +8,8 @@
 
 #include <vector>
 
+#include "sage_core/model/bf16_projection.h"
+#include "sage_core/model/gemm_precision.h"
 #include "sage_core/model/model_config.h"
 #include "sage_core/model/scene_encoder.h"
 
@@ -23,6 +25,8 @@ struct DenoiserContext {
   torch::Tensor own_tokens;                 // [N, A, d]
   torch::Tensor agent_role;                 // [N, A] int64
   torch::Tensor agent_bias;                 // [N, 1, 1, A, 1] key-padding bias over agents
+  // Of the fused inference path's projections (the autograd path is always float32).
+  GemmPrecision precision = GemmPrecision::kFloat32;
 
   int64_t rows() const { return own_tokens.size(0); }
   // Every row repeated `times` times, sample-major (row s * N + n).
@@ -34,7 +38,8 @@ class DenoiserLayerImpl : public torch::nn::Module {
   DenoiserLayerImpl(const DenoiserConfig& config, int64_t context_dim);
   // x: [N, A, T, d]. Without gradients (sampling), float32 on the CPU, the layer runs as fused
   // kernels (token_kernels.h, oneDNN's GEMM into per-call buffers), equal to the autograd path
-  // up to float rounding; training and CUDA take the LibTorch path.
+  // up to float rounding (bf16 projections when context.precision says so); training and CUDA
+  // take the LibTorch path.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& context_keys,
                         const torch::Tensor& context_values, const DenoiserContext& context);
   // Cross-attention keys and values of the context tokens [N, M, context_dim].
@@ -53,6 +58,7 @@ class DenoiserLayerImpl : public torch::nn::Module {
   torch::nn::Sequential ffn_{nullptr};
   // ffn_'s two linear layers (registered through ffn_ only), evaluated one by one.
   torch::nn::Linear ffn_in_{nullptr}, ffn_out_{nullptr};
+  Bf16Projections bf16_;  // the projections' bf16 weights and primitives, made on first use
 };
 TORCH_MODULE(DenoiserLayer);
 

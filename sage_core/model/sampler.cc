@@ -18,6 +18,16 @@ double Ms(Clock::time_point since) {
 
 }  // namespace
 
+std::string ToString(ReverseUpdate update) {
+  return update == ReverseUpdate::kDdim ? "ddim" : "spec";
+}
+
+ReverseUpdate ParseReverseUpdate(const std::string& text, const std::string& what) {
+  if (text == "spec") return ReverseUpdate::kSpec;
+  if (text == "ddim") return ReverseUpdate::kDdim;
+  throw ModelError(what + ": unknown sampler '" + text + "' (known: spec, ddim)");
+}
+
 std::vector<int> ReverseLevels(int steps, int stride) {
   std::vector<int> levels;
   for (int k = steps; k > 0; k -= stride) levels.push_back(k);
@@ -45,7 +55,8 @@ SampleOutput SampleScenes(SageModel& model, const SceneBatch& batch, const Sampl
 
   SampleOutput out;
   Clock::time_point start = Clock::now();
-  const DenoiserContext context = model->EncodeContext(batch).Repeat(S);
+  DenoiserContext context = model->EncodeContext(batch).Repeat(S);
+  context.precision = out.precision = EffectiveGemmPrecision(options.precision);
   out.encoder_ms = Ms(start);
   EnergyContext energy_rows;
   if (batch.has_energy) energy_rows = RepeatRows(batch.energy, S);
@@ -84,7 +95,10 @@ SampleOutput SampleScenes(SageModel& model, const SceneBatch& batch, const Sampl
       const int next = std::max(k - options.stride, 0);
       if (next > 0) {
         const double ab_next = schedule.alpha_bar(next);
-        x = std::sqrt(ab_next) * s_hat + std::sqrt(1.0 - ab_next) * noise();
+        const torch::Tensor z = options.update == ReverseUpdate::kDdim
+                                    ? (x - std::sqrt(ab) * s_hat) / std::sqrt(1.0 - ab)
+                                    : noise();
+        x = std::sqrt(ab_next) * s_hat + std::sqrt(1.0 - ab_next) * z;
       } else {
         x = s_hat;
       }

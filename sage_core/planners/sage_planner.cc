@@ -121,37 +121,41 @@ std::string SelectionRuleProblem(const std::string& rule) {
 
 nlohmann::json ToJson(const SagePlannerConfig& c) {
   const EnergyWeights& w = c.guidance.weights;
-  return {{"checkpoint", c.checkpoint},
-          {"guided", c.guided},
-          {"compute_unguided", c.compute_unguided},
-          {"num_samples", c.num_samples},
-          {"stride", c.stride},
-          {"two_stage", c.two_stage},
-          {"lambda", c.guidance.lambda},
-          {"grad_clip", c.guidance.grad_clip},
-          {"step_clip", c.guidance.step_clip},
-          {"speed_cap_factor", c.guidance.speed_cap_factor},
-          {"weights",
-           {{"w_col", w.w_col},
-            {"w_soc", w.w_soc},
-            {"w_kin", w.w_kin},
-            {"w_goal", w.w_goal},
-            {"w_obs", w.w_obs},
-            {"sigma_col", w.sigma_col},
-            {"w_r2r", w.w_r2r},
-            {"use_col", w.use_col},
-            {"use_soc", w.use_soc},
-            {"use_kin", w.use_kin},
-            {"use_goal", w.use_goal},
-            {"use_r2r", w.use_r2r},
-            {"use_obs", w.use_obs}}},
-          {"w_r2r_from_profile", c.w_r2r_from_profile},
-          {"seed_mode", c.seed_mode},
-          {"fixed_seed", c.fixed_seed},
-          {"name", c.name},
-          {"selection", c.selection},
-          {"consistency_weight", c.consistency_weight},
-          {"progress_weight", c.progress_weight}};
+  nlohmann::json j = {{"checkpoint", c.checkpoint},
+                      {"guided", c.guided},
+                      {"compute_unguided", c.compute_unguided},
+                      {"num_samples", c.num_samples},
+                      {"stride", c.stride},
+                      {"two_stage", c.two_stage},
+                      {"lambda", c.guidance.lambda},
+                      {"grad_clip", c.guidance.grad_clip},
+                      {"step_clip", c.guidance.step_clip},
+                      {"speed_cap_factor", c.guidance.speed_cap_factor},
+                      {"weights",
+                       {{"w_col", w.w_col},
+                        {"w_soc", w.w_soc},
+                        {"w_kin", w.w_kin},
+                        {"w_goal", w.w_goal},
+                        {"w_obs", w.w_obs},
+                        {"sigma_col", w.sigma_col},
+                        {"w_r2r", w.w_r2r},
+                        {"use_col", w.use_col},
+                        {"use_soc", w.use_soc},
+                        {"use_kin", w.use_kin},
+                        {"use_goal", w.use_goal},
+                        {"use_r2r", w.use_r2r},
+                        {"use_obs", w.use_obs}}},
+                      {"w_r2r_from_profile", c.w_r2r_from_profile},
+                      {"seed_mode", c.seed_mode},
+                      {"fixed_seed", c.fixed_seed},
+                      {"name", c.name},
+                      {"selection", c.selection},
+                      {"consistency_weight", c.consistency_weight},
+                      {"progress_weight", c.progress_weight}};
+  // Written only when not the default, so that records of float32 runs keep their keys.
+  if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
+  if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
+  return j;
 }
 
 SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what) {
@@ -185,6 +189,18 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
   }
+  std::string precision = ToString(c.precision);
+  f.String("precision", precision);
+  if (precision != "float32" && precision != "bf16") {
+    f.Fail("precision", "unknown precision '" + precision + "' (known: float32, bf16)");
+  }
+  c.precision = ParseGemmPrecision(precision, what);
+  std::string sampler = ToString(c.sampler);
+  f.String("sampler", sampler);
+  if (sampler != "spec" && sampler != "ddim") {
+    f.Fail("sampler", "unknown sampler '" + sampler + "' (known: spec, ddim)");
+  }
+  c.sampler = ParseReverseUpdate(sampler, what);
   f.RejectUnknown();
   return c;
 }
@@ -224,6 +240,8 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   options.guided = config_.guided;
   options.two_stage = config_.two_stage;
   options.guidance = config_.guidance;
+  options.precision = config_.precision;
+  options.update = config_.sampler;
   if (config_.w_r2r_from_profile) options.guidance.weights.w_r2r = observation.profile.w_r2r;
   // The final energies are computed here rather than by the sampler, so that every term is kept.
   options.compute_energy = false;

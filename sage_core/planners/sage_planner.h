@@ -8,7 +8,9 @@
 #include <string>
 
 #include "sage_core/guidance/guidance.h"
+#include "sage_core/model/gemm_precision.h"
 #include "sage_core/model/sage_model.h"
+#include "sage_core/model/sampler.h"
 #include "sage_core/planner.h"
 
 namespace sage {
@@ -45,6 +47,11 @@ struct SagePlannerConfig {
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
   double progress_weight = 1.0;
+  // The denoiser's projections: "float32" (the default) or "bf16" (bf16 inputs, float32 sums:
+  // 2-3x faster GEMMs on CPUs with AMX or AVX-512 BF16; float32 where the CPU lacks them).
+  GemmPrecision precision = GemmPrecision::kFloat32;
+  // The reverse update (sampler.h): "spec" (SPEC section 5, the default) or "ddim".
+  ReverseUpdate sampler = ReverseUpdate::kSpec;
 };
 
 // Empty for a known SagePlannerConfig::selection rule, else "unknown rule '<rule>' (known: ...)"

@@ -172,6 +172,22 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
   EXPECT_DOUBLE_EQ(typed.consistency_weight, 2.0);
 }
 
+TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
+  const std::string ok =
+      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
+          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"precision": "fp8"}})"),
+            "suite.json: sage.precision: unknown precision 'fp8' (known: float32, bf16)");
+  const std::vector<TableCell> plain =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  EXPECT_FALSE(plain[0].config.contains("precision"));  // float32 cells keep their keys
+  const std::vector<TableCell> bf16 = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"precision": "bf16"}})", "suite.json"), "abc");
+  EXPECT_EQ(bf16[0].config["precision"], "bf16");
+  EXPECT_FALSE(bf16[1].config.contains("precision"));  // Social Force
+  EXPECT_EQ(EmbodiedCellFromJson(bf16[0].config, "cell").precision, "bf16");
+}
+
 TEST(EmbodiedSuiteTest, EveryPlannerRunsATinyClosedLoopEpisodeWithFiniteMetrics) {
   const std::string out = EmbodiedTempDir("planners");
   const EmbodiedRunContext context = SmokeContext(out);

@@ -1,10 +1,12 @@
 #include "sage_core/model/sampler.h"
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "model_test_util.h"
+#include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
 
 namespace sage {
@@ -124,6 +126,51 @@ TEST_F(SamplerFixture, GuidanceLowersTheEnergyOfTheSamples) {
   const SampleOutput g = SampleScenes(model_, batch_, guided, 9);
   EXPECT_LT(g.energy.mean().item<double>(), u.energy.mean().item<double>());
   EXPECT_GT(g.guidance_ms, 0.0);
+}
+
+}  // namespace
+}  // namespace sage
+
+namespace sage {
+namespace {
+
+// The DDIM update by hand over two reverse levels (k = 100, 50), unguided: only the initial noise
+// is drawn; the second level's input is sqrt(abar_50) S_hat + sqrt(1 - abar_50) eps~ with eps~
+// the noise implied by S_100 and S_hat. The SPEC update differs from it (fresh noise).
+TEST_F(SamplerFixture, DdimUpdateFollowsTheImpliedNoiseByHand) {
+  SamplerOptions options;
+  options.num_samples = 2;
+  options.stride = 50;
+  options.guided = false;
+  options.compute_energy = false;
+  options.update = ReverseUpdate::kDdim;
+  const uint64_t seed = 17;
+  const SampleOutput ddim = SampleScenes(model_, batch_, options, seed);
+  options.update = ReverseUpdate::kSpec;
+  const SampleOutput spec = SampleScenes(model_, batch_, options, seed);
+
+  torch::NoGradGuard no_grad;
+  const NoiseSchedule& schedule = model_->schedule();
+  const double clip = model_->config().norm.sample_clip;
+  const DenoiserContext context = model_->EncodeContext(batch_).Repeat(2);
+  const int64_t N = 2 * batch_.num_scenes, A = batch_.num_agents();
+  torch::Generator generator = at::detail::createCPUGenerator(seed);
+  const torch::Tensor x100 = torch::randn({N, A, kPredSteps, 2}, generator);
+  auto clean = [&](const torch::Tensor& x, int k) {
+    const double ab = schedule.alpha_bar(k);
+    const torch::Tensor level = torch::full({N}, k, torch::kInt64);
+    const torch::Tensor eps = model_->denoiser()->forward(x, level, context);
+    return ((x - std::sqrt(1.0 - ab) * eps) / std::sqrt(ab)).clamp(-clip, clip);
+  };
+  const torch::Tensor s100 = clean(x100, 100);
+  const double ab100 = schedule.alpha_bar(100), ab50 = schedule.alpha_bar(50);
+  const torch::Tensor implied = (x100 - std::sqrt(ab100) * s100) / std::sqrt(1.0 - ab100);
+  const torch::Tensor x50 = std::sqrt(ab50) * s100 + std::sqrt(1.0 - ab50) * implied;
+  const torch::Tensor expected = clean(x50, 50).view_as(ddim.samples);
+  EXPECT_LT((ddim.samples - expected).abs().max().item<double>(), 1e-4);
+  EXPECT_GT((spec.samples - expected).abs().max().item<double>(), 1e-2);
+  EXPECT_EQ(ParseReverseUpdate(ToString(ReverseUpdate::kDdim), "x"), ReverseUpdate::kDdim);
+  EXPECT_THROW(ParseReverseUpdate("euler", "planner.json"), ModelError);
 }
 
 }  // namespace

@@ -307,3 +307,46 @@ TEST(SagePlannerTest, WallGuidanceIncreasesClearance) {
 
 }  // namespace
 }  // namespace sage
+
+namespace sage {
+namespace {
+
+TEST(SagePlannerTest, PrecisionAndSamplerAreReadRecordedAndBf16PlansNearFloat32) {
+  SagePlannerConfig config;
+  EXPECT_FALSE(ToJson(config).contains("precision"));  // float32 records keep their keys
+  config.precision = GemmPrecision::kBfloat16;
+  EXPECT_EQ(ToJson(config)["precision"], "bf16");
+  EXPECT_EQ(SagePlannerConfigFromJson(ToJson(config), "x").precision, GemmPrecision::kBfloat16);
+  try {
+    SagePlannerConfigFromJson({{"precision", "fp8"}}, "planner.json");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "planner.json: precision: unknown precision 'fp8' (known: float32, bf16)");
+  }
+  SagePlannerConfig ddim;
+  ddim.sampler = ReverseUpdate::kDdim;
+  EXPECT_EQ(ToJson(ddim)["sampler"], "ddim");
+  EXPECT_FALSE(ToJson(SagePlannerConfig{}).contains("sampler"));
+  EXPECT_EQ(SagePlannerConfigFromJson(ToJson(ddim), "x").sampler, ReverseUpdate::kDdim);
+  EXPECT_THROW(SagePlannerConfigFromJson({{"sampler", "euler"}}, "p"), std::exception);
+  if (!CpuHasBf16Gemm()) GTEST_SKIP() << "this CPU has no bf16 dot products";
+  // Same seed, same noise: the bf16 plan's samples stay close to float32's (the guided
+  // correction and the clamp are float32 in both).
+  const Observation o = MakeSyntheticObservation(/*robots=*/1, /*entities=*/4, /*seed=*/3);
+  SagePlannerConfig f32;
+  const PlanSet a = SmallPlanner(f32).Plan(o, 11);
+  const PlanSet b = SmallPlanner(config).Plan(o, 11);
+  ASSERT_EQ(a.robot_samples.size(), b.robot_samples.size());
+  double worst = 0.0;
+  for (size_t s = 0; s < a.robot_samples.size(); ++s) {
+    for (size_t t = 0; t < a.robot_samples[s][0].size(); ++t) {
+      worst = std::max(worst, (a.robot_samples[s][0][t] - b.robot_samples[s][0][t]).norm());
+    }
+  }
+  EXPECT_LT(worst, 0.05);  // m/s
+  EXPECT_GT(worst, 0.0);
+}
+
+}  // namespace
+}  // namespace sage
