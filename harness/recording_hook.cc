@@ -41,6 +41,7 @@ OverlayFrame RecordingHook::BuildOverlay(const EpisodeFrame& frame) {
   o.time = tick.time;
   o.planner = frame.planner;
   o.goals = goals_;
+  for (const RobotTickState& r : tick.robots) o.robots.push_back(r.pose.position);
   if (frame.routes != nullptr) {
     for (const Route& route : *frame.routes)
       o.routes.push_back(Polyline{route.points, std::nullopt});

@@ -219,6 +219,9 @@ int main(int argc, char** argv) {
   record_group->add_option("--camera", camera, "overview, or follow:<robot index>")
       ->capture_default_str();
   record_group->add_flag("--no-overlays", no_overlays, "no plans, ellipses, trails or text");
+  bool text_over_scene = false;
+  record_group->add_flag("--text-over-scene", text_over_scene,
+                         "no side panel: the scene fills the frame, the text over its top left");
   record_group->add_flag("--show-unguided", unguided,
                          "SAGE: also sample unguided plans and draw them (red) beside the guided");
   if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
@@ -238,6 +241,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   sage_options.compute_unguided = unguided;
+  recording.side_panel = !text_over_scene;
   sage_options.precision = sage::ParseGemmPrecision(precision, "--precision");
   sage_options.sampler = sage::ParseReverseUpdate(sampler, "--sampler");
   if (no_obs) sage_options.guidance.weights.use_obs = false;

@@ -94,6 +94,7 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
     settings.multisamples = options_.multisamples;
     settings.shadow_size = options_.shadow_size;
     settings.reflections = options_.reflections;
+    settings.side_panel = options_.side_panel;
     if (options_.camera.mode == CameraSpec::Mode::kOverview) {
       arena_ = options_.camera.arena ? *options_.camera.arena : ArenaBoundsFromWalls(model);
     } else {
@@ -104,9 +105,10 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
     throw RecordingError("recording: Capture got a different model than the episode's first");
   }
 
+  const mjrRect& view = renderer_->layout().scene;
   camera_ = options_.camera.mode == CameraSpec::Mode::kOverview
                 ? OverviewCamera(arena_, options_.camera.margin, model->vis.global.fovy,
-                                 static_cast<double>(options_.width) / options_.height)
+                                 static_cast<double>(view.width) / view.height)
                 : FollowCamera(model, data, followed_body_, options_.camera);
 
   Clock::time_point start = Clock::now();

@@ -27,6 +27,7 @@ struct RecorderOptions {
   OverlaySwitches overlays;
   OverlayStyle style;
   bool shadows = true;
+  bool side_panel = true;  // text and legend beside the scene (RenderSettings::side_panel)
   int multisamples = RenderSettings::kAuto;  // see RenderSettings
   int shadow_size = RenderSettings::kAuto;
   int reflections = RenderSettings::kAuto;

@@ -81,6 +81,7 @@ OffscreenRenderer::OffscreenRenderer(const EglContext& gl, const mjModel* model,
     : gl_(&gl),
       model_(CheckedModel(gl, model, settings)),
       settings_(settings),
+      layout_(LayoutFrame(settings.width, settings.height, settings.side_panel)),
       snapshot_(mj_makeData(model)),
       // Room for the model's geoms and the decor MuJoCo adds itself, then the overlays.
       scene_(model, 2 * model->ngeom + 200 + settings.max_overlay_geoms),
@@ -131,9 +132,10 @@ OverlayGeomCount OffscreenRenderer::Render(const mjData* data, const mjvCamera& 
 
   mjrContext& context = context_.context;
   mjr_setBuffer(mjFB_OFFSCREEN, &context);
-  const mjrRect viewport = {0, 0, settings_.width, settings_.height};
-  mjr_render(viewport, &scene, &context);
-  if (switches.text) {
+  mjr_render(layout_.scene, &scene, &context);
+  if (layout_.panel.width > 0) {
+    DrawPanel(frame, switches, style);
+  } else if (switches.text) {
     char time_text[32];
     std::snprintf(time_text, sizeof(time_text), "%.2f s", frame.time);
     std::string titles = "time";
@@ -146,10 +148,55 @@ OverlayGeomCount OffscreenRenderer::Render(const mjData* data, const mjvCamera& 
       titles += "\n" + title;
       values += "\n" + value;
     }
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, titles.c_str(), values.c_str(), &context);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, layout_.scene, titles.c_str(), values.c_str(),
+                &context);
   }
   mjr_finish();
   return count;
+}
+
+void OffscreenRenderer::DrawPanel(const OverlayFrame& frame, const OverlaySwitches& switches,
+                                  const OverlayStyle& style) {
+  const mjrContext& context = context_.context;
+  const mjrRect& panel = layout_.panel;
+  mjr_rectangle(panel, 0.11f, 0.12f, 0.14f, 1.0f);
+  const int pad = std::max(4, context.charHeight / 3);
+  const int row = context.charHeight + pad / 2;
+  const auto pixels = [&](const std::string& text) {
+    int sum = 0;
+    for (const char c : text) {
+      const int k = static_cast<unsigned char>(c);
+      sum += k < 127 ? context.charWidth[k] : context.charWidth[static_cast<int>('?')];
+    }
+    return sum;
+  };
+  // The legend from the bottom up, then the text from the top down above it.
+  int legend_top = panel.bottom + pad;
+  if (switches.legend) {
+    const std::vector<LegendEntry> legend = Legend(frame, switches, style);
+    for (size_t i = legend.size(); i-- > 0;) {
+      const LegendEntry& entry = legend[i];
+      const int swatch = context.charHeight - 2;
+      mjr_rectangle({panel.left + 2 * pad, legend_top + (row - swatch) / 2, swatch, swatch},
+                    entry.rgba[0], entry.rgba[1], entry.rgba[2], 1.0f);
+      const mjrRect text_rect = {panel.left + 3 * pad + swatch, legend_top,
+                                 panel.width - 4 * pad - swatch, row};
+      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, text_rect, entry.label.c_str(), nullptr,
+                  &context);
+      legend_top += row;
+    }
+  }
+  if (switches.text) {
+    std::string text;
+    for (const std::string& line : PanelLines(frame, panel.width - 3 * pad, pixels)) {
+      text += (text.empty() ? "" : "\n") + line;
+    }
+    const mjrRect text_rect = {panel.left, legend_top + pad, panel.width,
+                               panel.height - (legend_top + pad - panel.bottom)};
+    if (text_rect.height > 0) {
+      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, text_rect, text.c_str(), nullptr, &context);
+    }
+  }
 }
 
 void OffscreenRenderer::ReadPixels(std::vector<unsigned char>* rgb) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "harness/recording/egl_context.h"
+#include "harness/recording/frame_panel.h"
 #include "harness/recording/overlay_frame.h"
 #include "harness/recording/overlay_geoms.h"
 
@@ -32,6 +33,9 @@ struct RenderSettings {
   // draws them, 0 does not, kAuto draws them on hardware OpenGL only.
   int reflections = kAuto;
   int font_scale = 0;  // mjtFontScale; 0 picks 100 below 720 rows and 150 from there
+  // The text and a legend of the overlay colours in a strip at the left of the frame
+  // (frame_panel.h), the scene beside it; off: the scene fills the frame, the text over it.
+  bool side_panel = false;
 };
 
 class OffscreenRenderer {
@@ -52,6 +56,8 @@ class OffscreenRenderer {
   void ReadPixels(std::vector<unsigned char>* rgb);
 
   int width() const { return settings_.width; }
+  // Where the scene and the panel are drawn; the scene camera's aspect is layout().scene's.
+  const FrameLayout& layout() const { return layout_; }
   // What the OpenGL context was made with, kAuto and kModelValue resolved.
   int multisamples() const { return context_.context.offSamples; }
   int shadow_size() const { return context_.context.shadowSize; }
@@ -79,12 +85,16 @@ class OffscreenRenderer {
   const EglContext* gl_;
   const mjModel* model_;
   RenderSettings settings_;
+  FrameLayout layout_;
   std::unique_ptr<mjData, DataDeleter> snapshot_;
   SceneOwner scene_;
   ContextOwner context_;
   mjvOption option_;
   mjvPerturb perturb_;
   std::vector<unsigned char> bottom_up_;
+
+  void DrawPanel(const OverlayFrame& frame, const OverlaySwitches& switches,
+                 const OverlayStyle& style);
 };
 
 }  // namespace sage

@@ -45,8 +45,9 @@ struct OverlayFrame {
   std::vector<Polyline> executed_plans;  // the plan each robot follows (thick)
   std::vector<Polyline> guided_plans;    // green, as the paper's figures
   std::vector<Polyline> unguided_plans;  // red
-  std::vector<Eigen::Vector2d> goals;
-  std::vector<Polyline> routes;  // each robot's global route, start to goal
+  std::vector<Eigen::Vector2d> robots;   // robot i's position: a marker labelled R<i> under it
+  std::vector<Eigen::Vector2d> goals;    // goal i, labelled G<i>
+  std::vector<Polyline> routes;          // each robot's global route, start to goal
   std::vector<SocialEllipse> ellipses;
   std::vector<Polyline> robot_trails;
   std::vector<Polyline> entity_trails;
@@ -56,6 +57,7 @@ struct OverlayFrame {
 };
 
 struct OverlaySwitches {
+  bool robot_markers = true;
   bool sampled_plans = true;
   bool executed_plans = true;
   bool guided_plans = true;
@@ -67,6 +69,7 @@ struct OverlaySwitches {
   bool entity_trails = true;
   bool highlights = true;
   bool text = true;
+  bool legend = true;  // in the side panel (RenderSettings::side_panel) only
 };
 
 // Widths are in metres (capsule radii, half widths of flat bars), except for the sampled plans
@@ -87,6 +90,10 @@ struct OverlayStyle {
   Rgba robot_trail_rgba = {0.15f, 0.45f, 0.95f, 0.7f};
   Rgba entity_trail_rgba = {0.45f, 0.45f, 0.45f, 0.6f};
   Rgba goal_rgba = {1.0f, 0.80f, 0.0f, 1.0f};
+  // A disc under each robot, larger than its body, so that small robots stand out in overviews.
+  Rgba robot_marker_rgba = {0.0f, 0.85f, 1.0f, 0.6f};
+  double robot_marker_radius = 0.55;
+  bool labels = true;                            // R<i> and G<i> next to robots and goals
   Rgba route_rgba = {1.0f, 0.80f, 0.0f, 0.55f};  // the goals' colour, dimmed
   double route_line_pixels = 2.0;
   double goal_radius = 0.25;

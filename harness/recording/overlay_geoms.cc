@@ -1,6 +1,8 @@
 #include "harness/recording/overlay_geoms.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace sage {
 namespace {
@@ -9,6 +11,7 @@ namespace {
 constexpr double kEllipseZ = 0.006;
 constexpr double kHighlightZ = 0.012;
 constexpr double kGoalZ = 0.010;
+constexpr double kRobotMarkerZ = 0.008;
 constexpr double kTrailZ = 0.025;
 constexpr double kSampledZ = 0.035;
 constexpr double kComparedZ = 0.045;
@@ -47,10 +50,13 @@ class GeomSink {
   }
 
   // A flattened ellipsoid: the same disc from above as a cylinder, at half the cost.
-  void Disc(const Eigen::Vector2d& center, double z, double radius, const Rgba& rgba) {
+  // `label` (may be empty) is drawn by mjr_render next to the disc.
+  void Disc(const Eigen::Vector2d& center, double z, double radius, const Rgba& rgba,
+            const std::string& label = "") {
     mjvGeom* geom = Next(mjGEOM_ELLIPSOID, rgba);
     if (geom == nullptr) return;
     SetPose(geom, center, z, 0.0, {radius, radius, kDiscHalfHeight});
+    std::snprintf(geom->label, sizeof(geom->label), "%s", label.c_str());
   }
 
   // A flat box whose centre is `center` and whose first axis points along `yaw`.
@@ -211,10 +217,21 @@ OverlayGeomCount AppendOverlayGeoms(const OverlayFrame& frame, const OverlaySwit
       sink.Disc(highlight.position, kHighlightZ, radius, *rgba);
     }
   }
+  const auto label = [&](char prefix, size_t i) {
+    return style.labels ? std::string(1, prefix) + std::to_string(i) : std::string();
+  };
+  if (switches.robot_markers) {
+    for (size_t i = 0; i < frame.robots.size(); ++i) {
+      if (!Finite(frame.robots[i])) continue;
+      sink.Disc(frame.robots[i], kRobotMarkerZ, style.robot_marker_radius, style.robot_marker_rgba,
+                label('R', i));
+    }
+  }
   if (switches.goals) {
-    for (const Eigen::Vector2d& goal : frame.goals) {
+    for (size_t i = 0; i < frame.goals.size(); ++i) {
+      const Eigen::Vector2d& goal = frame.goals[i];
       if (!Finite(goal)) continue;
-      sink.Disc(goal, kGoalZ, style.goal_radius, style.goal_rgba);
+      sink.Disc(goal, kGoalZ, style.goal_radius, style.goal_rgba, label('G', i));
       // A cross on the disc marks the exact point.
       const Rgba dark = {0.2f, 0.15f, 0.0f, 1.0f};
       const double arm = 0.8 * style.goal_radius;

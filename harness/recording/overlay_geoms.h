@@ -13,8 +13,8 @@ struct OverlayGeomCount {
   int dropped = 0;  // geoms that did not fit in scene->maxgeom
 };
 
-// Order: highlights, goals, executed, guided, unguided plans, social ellipses, robot trails,
-// entity trails, sampled plans.
+// Order: highlights, robot markers, goals, executed, guided, unguided plans, social ellipses, robot
+// trails, entity trails, sampled plans.
 OverlayGeomCount AppendOverlayGeoms(const OverlayFrame& frame, const OverlaySwitches& switches,
                                     const OverlayStyle& style, mjvScene* scene);
 

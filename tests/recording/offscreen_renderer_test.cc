@@ -219,6 +219,61 @@ TEST_F(OffscreenRendererTest, TextOverlayIsDrawnTopLeftAndCanBeSwitchedOff) {
   EXPECT_EQ(changed_elsewhere, 0);
 }
 
+// With the side panel the scene is drawn in the square beside a 160-pixel strip: a robot marker
+// (cyan) and a goal (gold) appear where the pinhole model of the scene's viewport puts them, the
+// text and the legend change only the panel, and the panel is dark where nothing is written.
+TEST_F(OffscreenRendererTest, SidePanelHoldsTextAndLegendBesideTheScene) {
+  RenderSettings settings = Fast();
+  settings.side_panel = true;
+  OffscreenRenderer renderer(gl_, model_.get(), settings);
+  const FrameLayout& layout = renderer.layout();
+  ASSERT_EQ(layout.panel.width, 160);
+  ASSERT_EQ(layout.scene.left, 160);
+  ASSERT_EQ(layout.scene.width, 480);
+  const int scene_width = layout.scene.width;
+  const mjvCamera camera =
+      OverviewCamera(ArenaBoundsFromWalls(model_.get()), 0.5, model_->vis.global.fovy,
+                     static_cast<double>(scene_width) / kHeight);
+  OverlayFrame frame;
+  frame.time = 3.2;
+  frame.planner = "SAGE";
+  frame.text = {{"contacts", "2"}, {"plan", "lowest energy J=13.3 of 20 guided samples"}};
+  frame.robots = {{-1.5, -3.0}};  // free floor, as the goal
+  frame.goals = {{1.5, -3.0}};
+  OverlaySwitches plain;
+  plain.text = plain.legend = false;
+  const auto draw = [&](const OverlaySwitches& switches) {
+    renderer.Render(data_.get(), camera, frame, switches, OverlayStyle{});
+    std::vector<unsigned char> rgb;
+    renderer.ReadPixels(&rgb);
+    return rgb;
+  };
+  const std::vector<unsigned char> with = draw(OverlaySwitches{}), without = draw(plain);
+  const auto colour_at = [&](const std::vector<unsigned char>& rgb, const Eigen::Vector3d& p) {
+    const Eigen::Vector2d pixel =
+        ProjectTopDown(camera, model_->vis.global.fovy, scene_width, kHeight, p);
+    return MeanColour(rgb, kWidth, kHeight, layout.scene.left + pixel.x(), pixel.y(), 1);
+  };
+  const Eigen::Vector3d marker = colour_at(without, {-1.5 - 0.3, -3.0 - 0.2, 0.008});
+  EXPECT_GT(marker.z(), marker.x() + 0.3) << marker.transpose();  // cyan: blue and green
+  EXPECT_GT(marker.y(), marker.x() + 0.2) << marker.transpose();
+  const Eigen::Vector3d goal = colour_at(
+      without, {1.5 - 0.12, -3.0 - 0.12, 0.01});  // below left: the label G0 is above right
+  EXPECT_GT(goal.x(), goal.z() + 0.3) << goal.transpose();  // gold: red and green
+  int changed_panel = 0, changed_scene = 0;
+  for (int row = 0; row < kHeight; ++row) {
+    for (int column = 0; column < kWidth; ++column) {
+      const size_t at = 3 * (static_cast<size_t>(row) * kWidth + column);
+      if (std::memcmp(&with[at], &without[at], 3) == 0) continue;
+      (column < layout.panel.width ? changed_panel : changed_scene)++;
+    }
+  }
+  EXPECT_GT(changed_panel, 1000);
+  EXPECT_EQ(changed_scene, 0);
+  const Eigen::Vector3d empty = MeanColour(without, kWidth, kHeight, 80, 240, 3);
+  EXPECT_LT(empty.maxCoeff(), 0.2) << empty.transpose();
+}
+
 TEST_F(OffscreenRendererTest, RenderingOnlyReadsTheSimulationState) {
   OffscreenRenderer renderer(gl_, model_.get(), Fast());
   mj_step(model_.get(), data_.get());
