@@ -3,7 +3,8 @@
 // 60 sampled plans, 3 executed plans, 12 social ellipses, trails and goals.
 //
 // Each iteration records a 3 s clip at 10 fps (30 frames) from a fresh EpisodeRecorder through
-// Finish, so ffmpeg's start and drain are part of the cost. Counters: fps (frames per second of
+// Finish, so ffmpeg's start and drain are part of the cost; threads: RecorderOptions::
+// render_threads (0: rendered in Capture). Counters: fps (frames per second of
 // wall time) and the share of wall time in each stage.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -113,9 +114,9 @@ BenchScene& Scene() {
 }
 
 enum Output { kRenderOnly = 0, kMp4 = 1, kMp4AndPng = 2 };
-// kFast: no shadows, multisampling or reflections. kDefault: RecorderOptions' defaults
-// (shadows; on software OpenGL no multisampling or reflections and a 1024 shadow map). kFull:
-// the scene's own quality (4x multisampling, 4096 shadow map, floor reflections).
+// kFast: no shadows, multisampling or reflections. kDefault: RecorderOptions' defaults (on
+// software OpenGL no shadows, multisampling or reflections; on hardware the scene's own). kFull:
+// the scene's own quality (shadows with a 4096 map, 4x multisampling, floor reflections).
 enum Quality { kFast = 0, kDefault = 1, kFull = 2 };
 
 void BM_Record(benchmark::State& state) {
@@ -124,16 +125,19 @@ void BM_Record(benchmark::State& state) {
   const int height = static_cast<int>(state.range(1));
   const auto output = static_cast<Output>(state.range(2));
   const auto quality = static_cast<Quality>(state.range(3));
+  const int render_threads = static_cast<int>(state.range(4));
   RecorderOptions options;
   options.width = width;
   options.height = height;
   options.fps = kFps;
   options.duration = kFrames / kFps;
+  options.render_threads = render_threads;
   if (quality == kFast) {
-    options.shadows = false;
+    options.shadows = 0;
     options.multisamples = 0;
     options.reflections = 0;
   } else if (quality == kFull) {
+    options.shadows = RenderSettings::kModelValue;
     options.multisamples = RenderSettings::kModelValue;
     options.shadow_size = RenderSettings::kModelValue;
     options.reflections = RenderSettings::kModelValue;
@@ -177,11 +181,15 @@ void BM_Record(benchmark::State& state) {
 }
 
 void Arguments(benchmark::internal::Benchmark* bench) {
-  bench->ArgNames({"w", "h", "output", "quality"});
+  bench->ArgNames({"w", "h", "output", "quality", "threads"});
   for (const auto& [w, h] : {std::pair{640, 480}, {1280, 720}}) {
-    for (const int output : {kRenderOnly, kMp4, kMp4AndPng}) bench->Args({w, h, output, kFast});
-    bench->Args({w, h, kMp4, kDefault});
-    bench->Args({w, h, kMp4, kFull});
+    for (const int threads : {0, 2}) {
+      for (const int output : {kRenderOnly, kMp4, kMp4AndPng}) {
+        bench->Args({w, h, output, kFast, threads});
+      }
+      bench->Args({w, h, kMp4, kDefault, threads});
+      bench->Args({w, h, kMp4, kFull, threads});
+    }
   }
 }
 

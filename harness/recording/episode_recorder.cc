@@ -36,6 +36,9 @@ const RecorderOptions& Validated(const RecorderOptions& options) {
     throw fail("duration must be finite and not negative");
   }
   if (options.png_every < 1) throw fail("png_every must be at least 1");
+  if (options.render_threads < 0 || options.render_threads > 16) {
+    throw fail("render_threads must be in [0, 16], got " + std::to_string(options.render_threads));
+  }
   if (options.max_overlay_geoms < 0) throw fail("max_overlay_geoms must not be negative");
   if (!options.mp4_path.empty()) {
     if (options.width % 2 != 0 || options.height % 2 != 0) {
@@ -78,6 +81,19 @@ bool EpisodeRecorder::Due(double sim_time) const {
   return !finished_ && SlotsDueBy(sim_time) > next_slot_;
 }
 
+RenderSettings EpisodeRecorder::Settings() const {
+  RenderSettings settings;
+  settings.width = options_.width;
+  settings.height = options_.height;
+  settings.max_overlay_geoms = options_.max_overlay_geoms;
+  settings.shadows = options_.shadows;
+  settings.multisamples = options_.multisamples;
+  settings.shadow_size = options_.shadow_size;
+  settings.reflections = options_.reflections;
+  settings.side_panel = options_.side_panel;
+  return settings;
+}
+
 int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
                              const OverlayFrame& overlay) {
   if (finished_) throw RecordingError("recording: Capture after Finish");
@@ -85,47 +101,57 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
   const int slots = SlotsDueBy(data->time);
   if (slots <= next_slot_) return 0;
 
-  if (renderer_ == nullptr) {
-    RenderSettings settings;
-    settings.width = options_.width;
-    settings.height = options_.height;
-    settings.max_overlay_geoms = options_.max_overlay_geoms;
-    settings.shadows = options_.shadows;
-    settings.multisamples = options_.multisamples;
-    settings.shadow_size = options_.shadow_size;
-    settings.reflections = options_.reflections;
-    settings.side_panel = options_.side_panel;
+  if (model_ == nullptr) {
     if (options_.camera.mode == CameraSpec::Mode::kOverview) {
       arena_ = options_.camera.arena ? *options_.camera.arena : ArenaBoundsFromWalls(model);
     } else {
       followed_body_ = FollowedBodyId(model, options_.camera);
     }
-    renderer_ = std::make_unique<OffscreenRenderer>(gl_, model, settings);
-  } else if (renderer_->model() != model) {
+    if (options_.render_threads > 0) {
+      pipeline_ = std::make_unique<RenderPipeline>(model, Settings(), options_.egl,
+                                                   options_.render_threads);
+    } else {
+      renderer_ = std::make_unique<OffscreenRenderer>(gl_, model, Settings());
+    }
+    model_ = model;
+  } else if (model_ != model) {
     throw RecordingError("recording: Capture got a different model than the episode's first");
   }
 
-  const mjrRect& view = renderer_->layout().scene;
+  const mjrRect& view =
+      pipeline_ != nullptr ? pipeline_->layout().scene : renderer_->layout().scene;
   camera_ = options_.camera.mode == CameraSpec::Mode::kOverview
                 ? OverviewCamera(arena_, options_.camera.margin, model->vis.global.fovy,
                                  static_cast<double>(view.width) / view.height)
                 : FollowCamera(model, data, followed_body_, options_.camera);
 
-  Clock::time_point start = Clock::now();
-  const OverlayGeomCount count =
-      renderer_->Render(data, camera_, overlay, options_.overlays, options_.style);
-  stats_.render_seconds += SecondsSince(start);
-  stats_.dropped_overlay_geoms += count.dropped;
-  ++stats_.renders;
-
-  start = Clock::now();
-  renderer_->ReadPixels(&rgb_);
-  stats_.readback_seconds += SecondsSince(start);
-
-  const int first = next_slot_;
   const int count_slots = slots - next_slot_;
+  next_slot_ = slots;
+  stats_.frames += count_slots;  // filled now, written when rendered
+  ++stats_.renders;
+  if (pipeline_ != nullptr) {
+    pipeline_->Submit(data, camera_, overlay, options_.overlays, options_.style, count_slots,
+                      [this](const RenderedFrame& frame) { Emit(frame); });
+    return count_slots;
+  }
+  RenderedFrame frame;
+  frame.slots = count_slots;
+  Clock::time_point start = Clock::now();
+  frame.geoms = renderer_->Render(data, camera_, overlay, options_.overlays, options_.style);
+  frame.render_seconds = SecondsSince(start);
+  start = Clock::now();
+  renderer_->ReadPixels(&frame.rgb);
+  frame.readback_seconds = SecondsSince(start);
+  Emit(frame);
+  return count_slots;
+}
+
+void EpisodeRecorder::Emit(const RenderedFrame& frame) {
+  stats_.render_seconds += frame.render_seconds;
+  stats_.readback_seconds += frame.readback_seconds;
+  stats_.dropped_overlay_geoms += frame.geoms.dropped;
   if (!options_.mp4_path.empty()) {
-    start = Clock::now();
+    const Clock::time_point start = Clock::now();
     if (video_ == nullptr) {
       VideoSettings video;
       video.width = options_.width;
@@ -135,26 +161,24 @@ int EpisodeRecorder::Capture(const mjModel* model, const mjData* data,
       video.crf = options_.crf;
       video_ = std::make_unique<FfmpegVideoWriter>(options_.mp4_path, video);
     }
-    for (int i = 0; i < count_slots; ++i) video_->WriteFrame(rgb_.data());
+    for (int i = 0; i < frame.slots; ++i) video_->WriteFrame(frame.rgb.data());
     stats_.encode_seconds += SecondsSince(start);
   }
   if (!options_.png_dir.empty()) {
-    start = Clock::now();
-    WritePngs(first, count_slots);
+    const Clock::time_point start = Clock::now();
+    WritePngs(frame.rgb, emitted_slot_, frame.slots);
     stats_.png_seconds += SecondsSince(start);
   }
-  next_slot_ = slots;
-  stats_.frames += count_slots;
-  return count_slots;
+  emitted_slot_ += frame.slots;
 }
 
-void EpisodeRecorder::WritePngs(int first_slot, int count) {
+void EpisodeRecorder::WritePngs(const std::vector<unsigned char>& rgb, int first_slot, int count) {
   for (int slot = first_slot; slot < first_slot + count; ++slot) {
     if (slot % options_.png_every != 0) continue;
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%06d.png", slot);
     WritePng((std::filesystem::path(options_.png_dir) / name).string(), options_.width,
-             options_.height, rgb_.data());
+             options_.height, rgb.data());
     ++stats_.png_files;
   }
 }
@@ -162,6 +186,10 @@ void EpisodeRecorder::WritePngs(int first_slot, int count) {
 RecordingStats EpisodeRecorder::Finish() {
   if (finished_) return stats_;
   finished_ = true;
+  if (pipeline_ != nullptr) {
+    pipeline_->Drain([this](const RenderedFrame& frame) { Emit(frame); }, true);
+    pipeline_.reset();
+  }
   if (video_ != nullptr) {
     const Clock::time_point start = Clock::now();
     video_->Finish();

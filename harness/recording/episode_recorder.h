@@ -13,6 +13,7 @@
 #include "harness/recording/ffmpeg_video_writer.h"
 #include "harness/recording/offscreen_renderer.h"
 #include "harness/recording/overlay_frame.h"
+#include "harness/recording/render_pipeline.h"
 
 namespace sage {
 
@@ -26,12 +27,15 @@ struct RecorderOptions {
   CameraSpec camera;
   OverlaySwitches overlays;
   OverlayStyle style;
-  bool shadows = true;
+  int shadows = RenderSettings::kAuto;  // see RenderSettings
   bool side_panel = true;  // text and legend beside the scene (RenderSettings::side_panel)
   int multisamples = RenderSettings::kAuto;  // see RenderSettings
   int shadow_size = RenderSettings::kAuto;
   int reflections = RenderSettings::kAuto;
   int max_overlay_geoms = 20000;
+  // Frames rendered on this many worker threads, each with its own OpenGL context, while the
+  // caller simulates (render_pipeline.h); 0 renders in Capture itself. The frames are the same.
+  int render_threads = 2;
   std::string mp4_path;  // empty: no video
   std::string png_dir;   // empty: no PNG files; created when missing
   int png_every = 1;     // a PNG for every n-th frame (frame_000000.png, frame_000005.png, ...)
@@ -45,10 +49,11 @@ struct RecordingStats {
   int renders = 0;  // frames actually rendered: fewer when the physics is slower than fps
   int png_files = 0;
   long long dropped_overlay_geoms = 0;  // overlays that did not fit the scene (all frames)
-  double render_seconds = 0.0;          // scene update, overlays, mjr_render, text, glFinish
-  double readback_seconds = 0.0;        // mjr_readPixels and the row flip
-  double encode_seconds = 0.0;          // streaming to ffmpeg and waiting for it in Finish
-  double png_seconds = 0.0;             // PNG compression and file writing
+  // Summed over the render threads, so with several they can exceed the wall time.
+  double render_seconds = 0.0;    // scene update, overlays, mjr_render, text, glFinish
+  double readback_seconds = 0.0;  // mjr_readPixels and the row flip
+  double encode_seconds = 0.0;    // streaming to ffmpeg and waiting for it in Finish
+  double png_seconds = 0.0;       // PNG compression and file writing
 };
 
 // Usage, once per episode: ask before each physics step and once more on the final state,
@@ -70,7 +75,8 @@ class EpisodeRecorder {
   // Renders data's state (at data->time) once and fills every frame slot due by then; returns
   // how many (0 when none is due). The model must be the same for the whole episode.
   int Capture(const mjModel* model, const mjData* data, const OverlayFrame& overlay);
-  // Closes the video (the MP4 appears only now) and returns the stats; no Capture after it.
+  // Waits for the frames still rendering, closes the video (the MP4 appears only now) and
+  // returns the stats; no Capture after it.
   RecordingStats Finish();
 
   const RecordingStats& stats() const { return stats_; }
@@ -80,18 +86,23 @@ class EpisodeRecorder {
 
  private:
   int SlotsDueBy(double sim_time) const;
-  void WritePngs(int first_slot, int count);
+  RenderSettings Settings() const;
+  // Writes a rendered frame to the video and the PNGs, in order, and counts it.
+  void Emit(const RenderedFrame& frame);
+  void WritePngs(const std::vector<unsigned char>& rgb, int first_slot, int count);
 
   RecorderOptions options_;
   EglContext gl_;
-  std::unique_ptr<OffscreenRenderer> renderer_;
+  std::unique_ptr<OffscreenRenderer> renderer_;  // render_threads == 0
+  std::unique_ptr<RenderPipeline> pipeline_;     // render_threads > 0
+  const mjModel* model_ = nullptr;
   std::unique_ptr<FfmpegVideoWriter> video_;
   ArenaBounds arena_;
   int followed_body_ = -1;
-  int next_slot_ = 0;
+  int next_slot_ = 0;     // slots submitted
+  int emitted_slot_ = 0;  // slots written
   bool finished_ = false;
   mjvCamera camera_;
-  std::vector<unsigned char> rgb_;
   RecordingStats stats_;
 };
 

@@ -28,10 +28,12 @@ const mjModel* CheckedModel(const EglContext& gl, const mjModel* model,
                          std::to_string(settings.width) + "\" offheight=\"" +
                          std::to_string(settings.height) + "\"/> (or larger) in the MJCF");
   }
-  for (const int setting : {settings.multisamples, settings.shadow_size, settings.reflections}) {
+  for (const int setting :
+       {settings.shadows, settings.multisamples, settings.shadow_size, settings.reflections}) {
     if (setting < 0 && setting != RenderSettings::kAuto && setting != RenderSettings::kModelValue) {
       throw RecordingError(
-          "recording: multisamples, shadow_size and reflections must be kAuto, kModelValue or "
+          "recording: shadows, multisamples, shadow_size and reflections must be kAuto, "
+          "kModelValue or "
           "not negative, got " +
           std::to_string(setting));
     }
@@ -103,7 +105,7 @@ OffscreenRenderer::OffscreenRenderer(const EglContext& gl, const mjModel* model,
   }
   mjv_defaultOption(&option_);
   mjv_defaultPerturb(&perturb_);
-  scene_.scene.flags[mjRND_SHADOW] = settings.shadows ? 1 : 0;
+  scene_.scene.flags[mjRND_SHADOW] = Resolve(settings.shadows, 1, gl.IsSoftware(), 0) != 0 ? 1 : 0;
   scene_.scene.flags[mjRND_REFLECTION] =
       Resolve(settings.reflections, 1, gl.IsSoftware(), 0) != 0 ? 1 : 0;
 }

@@ -26,7 +26,9 @@ struct RenderSettings {
   int width = 640;
   int height = 480;
   int max_overlay_geoms = 20000;  // scene room beyond the model's own geoms
-  bool shadows = true;
+  // Shadows: 1 or kModelValue draw them, 0 does not, kAuto draws them on hardware OpenGL only
+  // (on software they cost 40 % of a frame with overlays and show little from above).
+  int shadows = kAuto;
   int multisamples = kAuto;  // offscreen anti-aliasing samples; kAuto: 0 on software OpenGL
   int shadow_size = kAuto;   // shadow map texels per side; kAuto: at most 1024 on software
   // Floor reflections (materials with reflectance) draw every geom twice: 1 or kModelValue
@@ -62,6 +64,7 @@ class OffscreenRenderer {
   int multisamples() const { return context_.context.offSamples; }
   int shadow_size() const { return context_.context.shadowSize; }
   bool reflections() const { return scene_.scene.flags[mjRND_REFLECTION] != 0; }
+  bool shadows() const { return scene_.scene.flags[mjRND_SHADOW] != 0; }
   int height() const { return settings_.height; }
   const mjModel* model() const { return model_; }
   // The scene of the last Render (its OpenGL cameras say where the view was).

@@ -57,7 +57,6 @@ struct OverlayFrame {
 };
 
 struct OverlaySwitches {
-  bool robot_markers = true;
   bool sampled_plans = true;
   bool executed_plans = true;
   bool guided_plans = true;
@@ -68,6 +67,7 @@ struct OverlaySwitches {
   bool robot_trails = true;
   bool entity_trails = true;
   bool highlights = true;
+  bool robot_markers = true;
   bool text = true;
   bool legend = true;  // in the side panel (RenderSettings::side_panel) only
 };
@@ -79,10 +79,13 @@ struct OverlaySwitches {
 struct OverlayStyle {
   double sampled_line_pixels = 1.5;
   double trail_line_pixels = 2.0;
-  double executed_width = 0.05;    // capsules
-  double compared_width = 0.035;   // guided and unguided plans, capsules
-  double min_segment = 0.05;       // shorter steps of a plan are merged into the next one
-  double trail_min_segment = 0.2;  // likewise for trails, which have a point per control step
+  double executed_width = 0.05;   // capsules
+  double compared_width = 0.035;  // guided and unguided plans, capsules
+  double min_segment = 0.05;      // shorter steps of a plan are merged into the next one
+  // Likewise for the sampled plans and the trails (a point per control step): their lines are
+  // most of a frame's geoms, and these lengths halve them without a visible corner.
+  double sampled_min_segment = 0.6;
+  double trail_min_segment = 0.4;
   Rgba sampled_rgba = {0.35f, 0.55f, 1.0f, 0.45f};
   Rgba executed_rgba = {0.05f, 0.15f, 0.85f, 1.0f};
   Rgba guided_rgba = {0.10f, 0.75f, 0.20f, 0.95f};
@@ -98,7 +101,7 @@ struct OverlayStyle {
   double route_line_pixels = 2.0;
   double goal_radius = 0.25;
   float ellipse_alpha = 0.3f;
-  int ellipse_steps = 6;  // strips per side that fill the half-ellipse
+  int ellipse_steps = 3;  // strips per side that fill the half-ellipse
   double ellipse_edge_width = 0.012;
   Rgba contact_rgba = {1.0f, 0.0f, 0.0f, 0.85f};
   Rgba breach_rgba = {1.0f, 0.55f, 0.0f, 0.75f};

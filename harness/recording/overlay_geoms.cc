@@ -270,7 +270,7 @@ OverlayGeomCount AppendOverlayGeoms(const OverlayFrame& frame, const OverlaySwit
   }
   if (switches.sampled_plans) {
     AddPolylines(frame.sampled_plans, Stroke::kLine, kSampledZ, style.sampled_line_pixels,
-                 style.sampled_rgba, style.min_segment, &sink);
+                 style.sampled_rgba, style.sampled_min_segment, &sink);
   }
   return sink.count();
 }

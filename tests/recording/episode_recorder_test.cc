@@ -129,6 +129,51 @@ TEST(EpisodeRecorder, OneSecondAtTenFpsGivesTenMp4FramesAndPngsOfTheRequestedSiz
   fs::remove_all(dir);
 }
 
+// Render threads change when a frame is drawn, not what: every PNG of a threaded recording (3
+// workers, more than the frames in flight at the start) equals the one rendered in Capture, in
+// the same order, with overlays that change from frame to frame.
+TEST(EpisodeRecorder, RenderThreadsGiveTheSameFramesInTheSameOrder) {
+  const fs::path dir = testing_util::ScratchDir("recorder_threads");
+  const auto model = testing_util::LoadFixture();
+  std::vector<std::string> folders;
+  for (const int threads : {0, 3}) {
+    auto data = testing_util::MakeForwardData(model.get());
+    RecorderOptions options = Small();
+    options.fps = 20;
+    options.duration = 0.8;
+    options.render_threads = threads;
+    options.png_dir = (dir / ("threads" + std::to_string(threads))).string();
+    EpisodeRecorder recorder(options);
+    int captures = 0;
+    while (true) {
+      if (recorder.Due(data->time)) {
+        OverlayFrame overlay;
+        overlay.time = data->time;
+        overlay.goals = {{-4.0 + 10.0 * data->time, 1.0}};  // moves: frames differ
+        if (recorder.Capture(model.get(), data.get(), overlay) > 0) ++captures;
+      }
+      if (data->time >= 0.8 - 1e-9) break;
+      mj_step(model.get(), data.get());
+    }
+    EXPECT_EQ(captures, 16);
+    const RecordingStats stats = recorder.Finish();
+    EXPECT_EQ(stats.frames, 16);
+    EXPECT_EQ(stats.png_files, 16);
+    folders.push_back(options.png_dir);
+  }
+  for (int slot = 0; slot < 16; ++slot) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.png", slot);
+    const RgbImage inline_frame = ReadPng((fs::path(folders[0]) / name).string());
+    const RgbImage threaded = ReadPng((fs::path(folders[1]) / name).string());
+    EXPECT_EQ(inline_frame.pixels, threaded.pixels) << name;
+  }
+  const RgbImage first = ReadPng((fs::path(folders[0]) / "frame_000000.png").string());
+  const RgbImage last = ReadPng((fs::path(folders[0]) / "frame_000015.png").string());
+  EXPECT_NE(first.pixels, last.pixels);
+  fs::remove_all(dir);
+}
+
 TEST(EpisodeRecorder, FrameTimesFollowSimulatedTimeNotPhysicsSteps) {
   const auto model = testing_util::LoadFixture();
   {
@@ -256,6 +301,9 @@ TEST(EpisodeRecorder, UnusableOptionsAreClearErrors) {
   RecorderOptions png_every = Small();
   png_every.png_every = 0;
   expect_error(png_every, "recording: options: png_every must be at least 1");
+  RecorderOptions threads = Small();
+  threads.render_threads = 100;
+  expect_error(threads, "recording: options: render_threads must be in [0, 16], got 100");
 }
 
 TEST(EpisodeRecorder, TooSmallOffscreenBufferFailsAtTheFirstCapture) {

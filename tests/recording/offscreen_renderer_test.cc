@@ -68,10 +68,12 @@ TEST_F(OffscreenRendererTest, RobotsAppearWhereTheOverviewProjectsThem) {
   RenderSettings settings;
   settings.width = kWidth;
   settings.height = kHeight;
+  settings.shadows = RenderSettings::kModelValue;
   settings.multisamples = RenderSettings::kModelValue;
   settings.shadow_size = RenderSettings::kModelValue;
   settings.reflections = RenderSettings::kModelValue;
   OffscreenRenderer renderer(gl_, model_.get(), settings);
+  EXPECT_TRUE(renderer.shadows());
   const std::vector<unsigned char> rgb = Draw(renderer, OverlayFrame{});
   ASSERT_EQ(rgb.size(), 3u * kWidth * kHeight);
   EXPECT_GT(testing_util::PixelVariance(rgb), 100.0);
@@ -94,11 +96,13 @@ TEST_F(OffscreenRendererTest, RobotsAppearWhereTheOverviewProjectsThem) {
 // The fixture asks for 4 samples and a 2048 shadow map.
 TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRenderer) {
   RenderSettings settings = Fast();
+  settings.shadows = RenderSettings::kModelValue;
   settings.multisamples = RenderSettings::kModelValue;
   settings.shadow_size = RenderSettings::kModelValue;
   settings.reflections = RenderSettings::kModelValue;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_TRUE(renderer.shadows());
     EXPECT_EQ(renderer.multisamples(), 4);
     EXPECT_EQ(renderer.shadow_size(), 2048);
     EXPECT_TRUE(renderer.reflections());
@@ -106,8 +110,10 @@ TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRendere
   settings.multisamples = 0;  // drivers may round other counts up (Mesa makes 2 into 4)
   settings.shadow_size = 512;
   settings.reflections = 0;
+  settings.shadows = 0;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_FALSE(renderer.shadows());
     EXPECT_EQ(renderer.multisamples(), 0);
     EXPECT_EQ(renderer.shadow_size(), 512);
     EXPECT_FALSE(renderer.reflections());
@@ -115,8 +121,10 @@ TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRendere
   settings.multisamples = RenderSettings::kAuto;
   settings.shadow_size = RenderSettings::kAuto;
   settings.reflections = RenderSettings::kAuto;
+  settings.shadows = RenderSettings::kAuto;
   {
     OffscreenRenderer renderer(gl_, model_.get(), settings);
+    EXPECT_EQ(renderer.shadows(), !gl_.IsSoftware());
     EXPECT_EQ(renderer.multisamples(), gl_.IsSoftware() ? 0 : 4);
     EXPECT_EQ(renderer.shadow_size(), gl_.IsSoftware() ? 1024 : 2048);
     EXPECT_EQ(renderer.reflections(), !gl_.IsSoftware());
@@ -125,6 +133,9 @@ TEST_F(OffscreenRendererTest, QualitySettingsResolveAgainstTheModelAndTheRendere
   EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
   settings.multisamples = 0;
   settings.reflections = -3;
+  EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
+  settings.reflections = 0;
+  settings.shadows = -4;
   EXPECT_THROW(OffscreenRenderer(gl_, model_.get(), settings), RecordingError);
 }
 

@@ -28,7 +28,8 @@ class Scene {
 };
 
 OverlaySwitches Only(bool OverlaySwitches::*layer) {
-  OverlaySwitches none{false, false, false, false, false, false, false, false, false, false};
+  OverlaySwitches none{false, false, false, false, false, false, false,
+                       false, false, false, false, false, false};
   none.*layer = true;
   return none;
 }
