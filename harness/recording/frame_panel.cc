@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <initializer_list>
 #include <sstream>
 #include <utility>
 
@@ -43,39 +44,59 @@ FrameLayout LayoutFrame(int width, int height, bool side_panel) {
 std::vector<LegendEntry> Legend(const OverlayFrame& frame, const OverlaySwitches& switches,
                                 const OverlayStyle& style) {
   std::vector<LegendEntry> legend;
-  const auto add = [&](bool on, bool present, const Rgba& rgba, const std::string& label) {
-    if (on && present) legend.push_back({rgba, label});
+  const auto opaque = [](const Rgba& rgba) { return Rgba{rgba[0], rgba[1], rgba[2], 1.0f}; };
+  // A line of the parts that are on and present; its label joins their names.
+  struct Part {
+    bool shown;
+    Rgba rgba;
+    const char* name;
   };
-  add(switches.robot_markers, !frame.robots.empty(), style.robot_marker_rgba, "robot Ri");
-  add(switches.goals, !frame.goals.empty(), style.goal_rgba, "goal Gi");
-  add(switches.routes, !frame.routes.empty(), style.route_rgba, "route");
-  add(switches.executed_plans, !frame.executed_plans.empty(), style.executed_rgba, "executed plan");
-  add(switches.guided_plans, !frame.guided_plans.empty(), style.guided_rgba, "guided plan");
-  add(switches.unguided_plans, !frame.unguided_plans.empty(), style.unguided_rgba, "unguided plan");
-  add(switches.sampled_plans, !frame.sampled_plans.empty(), style.sampled_rgba, "sampled plans");
-  add(switches.robot_trails, !frame.robot_trails.empty(), style.robot_trail_rgba, "robot trail");
-  add(switches.entity_trails, !frame.entity_trails.empty(), style.entity_trail_rgba,
-      "entity trail");
-  if (switches.ellipses) {
-    const std::pair<Role, const char*> zones[] = {{Role::kPha, "pedestrian zone"},
-                                                  {Role::kHnaa, "cyclist zone"},
-                                                  {Role::kSsaa, "vehicle zone"}};
-    for (const auto& [role, label] : zones) {
-      const bool present = std::any_of(frame.ellipses.begin(), frame.ellipses.end(),
-                                       [&](const SocialEllipse& e) { return e.role == role; });
-      const std::array<float, 4>& rgba = TraitsOf(role).rgba;
-      add(true, present, {rgba[0], rgba[1], rgba[2], 1.0f}, label);
+  const auto line = [&](const char* heading, std::initializer_list<Part> parts) {
+    LegendEntry entry;
+    std::string names;
+    for (const Part& part : parts) {
+      if (!part.shown) continue;
+      entry.swatches.push_back(opaque(part.rgba));
+      names += (names.empty() ? "" : ", ") + std::string(part.name);
     }
-  }
-  if (switches.highlights) {
-    const auto has = [&](Highlight::Kind kind) {
-      return std::any_of(frame.highlights.begin(), frame.highlights.end(),
-                         [&](const Highlight& h) { return h.kind == kind; });
-    };
-    add(true, has(Highlight::Kind::kContact), style.contact_rgba, "contact");
-    add(true, has(Highlight::Kind::kMarginBreach), style.breach_rgba, "margin breach");
-    add(true, has(Highlight::Kind::kIntrusion), style.intrusion_rgba, "social intrusion");
-  }
+    if (entry.swatches.empty()) return;
+    entry.label = heading[0] != '\0' && entry.swatches.size() > 1 ? std::string(heading) : names;
+    legend.push_back(entry);
+  };
+  line("",
+       {{switches.robot_markers && !frame.robots.empty(), style.robot_marker_rgba, "robot Ri"}});
+  line("goal Gi, route", {{switches.goals && !frame.goals.empty(), style.goal_rgba, "goal Gi"},
+                          {switches.routes && !frame.routes.empty(), style.route_rgba, "route"}});
+  line("", {{switches.executed_plans && !frame.executed_plans.empty(), style.executed_rgba,
+             "executed plan"}});
+  line("",
+       {{switches.guided_plans && !frame.guided_plans.empty(), style.guided_rgba, "guided plan"}});
+  line("", {{switches.unguided_plans && !frame.unguided_plans.empty(), style.unguided_rgba,
+             "unguided plan"}});
+  line("", {{switches.sampled_plans && !frame.sampled_plans.empty(), style.sampled_rgba,
+             "sampled plans"}});
+  line("trails", {{switches.robot_trails && !frame.robot_trails.empty(), style.robot_trail_rgba,
+                   "robot trail"},
+                  {switches.entity_trails && !frame.entity_trails.empty(), style.entity_trail_rgba,
+                   "entity trail"}});
+  const auto has_role = [&](Role role) {
+    return switches.ellipses && std::any_of(frame.ellipses.begin(), frame.ellipses.end(),
+                                            [&](const SocialEllipse& e) { return e.role == role; });
+  };
+  const auto role_rgba = [](Role role) {
+    const std::array<float, 4>& c = TraitsOf(role).rgba;
+    return Rgba{c[0], c[1], c[2], 1.0f};
+  };
+  line("social zones", {{has_role(Role::kPha), role_rgba(Role::kPha), "pedestrian zone"},
+                        {has_role(Role::kHnaa), role_rgba(Role::kHnaa), "cyclist zone"},
+                        {has_role(Role::kSsaa), role_rgba(Role::kSsaa), "vehicle zone"}});
+  const auto has = [&](Highlight::Kind kind) {
+    return switches.highlights && std::any_of(frame.highlights.begin(), frame.highlights.end(),
+                                              [&](const Highlight& h) { return h.kind == kind; });
+  };
+  line("violations", {{has(Highlight::Kind::kContact), style.contact_rgba, "contact"},
+                      {has(Highlight::Kind::kMarginBreach), style.breach_rgba, "margin breach"},
+                      {has(Highlight::Kind::kIntrusion), style.intrusion_rgba, "intrusion"}});
   return legend;
 }
 

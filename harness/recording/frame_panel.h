@@ -23,13 +23,13 @@ struct FrameLayout {
 FrameLayout LayoutFrame(int width, int height, bool side_panel);
 
 struct LegendEntry {
-  Rgba rgba;
+  std::vector<Rgba> swatches;  // one per kind the line names, opaque
   std::string label;
 };
 
-// One entry per overlay layer that is switched on and has something in `frame`, in drawing
-// priority: robots, goals, routes, executed, guided, unguided and sampled plans, trails, each
-// role's social zone, highlights.
+// A line per group of overlay layers that are switched on and have something in `frame`, most
+// important first: robots; goals and routes; executed, guided, unguided and sampled plans;
+// trails; the social zones of the roles present; the highlights present.
 std::vector<LegendEntry> Legend(const OverlayFrame& frame, const OverlaySwitches& switches,
                                 const OverlayStyle& style);
 

@@ -172,31 +172,33 @@ void OffscreenRenderer::DrawPanel(const OverlayFrame& frame, const OverlaySwitch
     }
     return sum;
   };
-  // The legend from the bottom up, then the text from the top down above it.
-  int legend_top = panel.bottom + pad;
-  if (switches.legend) {
-    const std::vector<LegendEntry> legend = Legend(frame, switches, style);
-    for (size_t i = legend.size(); i-- > 0;) {
-      const LegendEntry& entry = legend[i];
-      const int swatch = context.charHeight - 2;
-      mjr_rectangle({panel.left + 2 * pad, legend_top + (row - swatch) / 2, swatch, swatch},
-                    entry.rgba[0], entry.rgba[1], entry.rgba[2], 1.0f);
-      const mjrRect text_rect = {panel.left + 3 * pad + swatch, legend_top,
-                                 panel.width - 4 * pad - swatch, row};
-      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, text_rect, entry.label.c_str(), nullptr,
-                  &context);
-      legend_top += row;
-    }
-  }
+  // One row per text line from the top (wrapped short of the width: mjr_overlay pads its text and
+  // does not clip it), then the legend below it while rows remain: the
+  // numbers first, the legend's least important lines are the ones left out.
+  int top = panel.bottom + panel.height - pad;
+  const auto text_row = [&](int indent, const std::string& text) {
+    const mjrRect rect = {panel.left + indent, top - row, panel.width - indent - pad, row};
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, rect, text.c_str(), nullptr, &context);
+    top -= row;
+  };
   if (switches.text) {
-    std::string text;
-    for (const std::string& line : PanelLines(frame, panel.width - 3 * pad, pixels)) {
-      text += (text.empty() ? "" : "\n") + line;
+    for (const std::string& line : PanelLines(frame, panel.width - 4 * pad, pixels)) {
+      if (top - row < panel.bottom) break;
+      text_row(pad, line);
     }
-    const mjrRect text_rect = {panel.left, legend_top + pad, panel.width,
-                               panel.height - (legend_top + pad - panel.bottom)};
-    if (text_rect.height > 0) {
-      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, text_rect, text.c_str(), nullptr, &context);
+    top -= row / 2;
+  }
+  if (switches.legend) {
+    const int swatch = std::max(4, context.charHeight - 4);
+    for (const LegendEntry& entry : Legend(frame, switches, style)) {
+      if (top - row < panel.bottom) break;
+      int x = panel.left + 2 * pad;
+      for (const Rgba& rgba : entry.swatches) {
+        mjr_rectangle({x, top - row + (row - swatch) / 2, swatch, swatch}, rgba[0], rgba[1],
+                      rgba[2], 1.0f);
+        x += swatch + 2;
+      }
+      text_row(x - panel.left + pad / 2, entry.label);
     }
   }
 }

@@ -34,11 +34,22 @@ TEST(FramePanelTest, LegendListsOnlyTheLayersDrawn) {
   for (const LegendEntry& e : Legend(frame, OverlaySwitches{}, style)) labels.push_back(e.label);
   EXPECT_EQ(labels, (std::vector<std::string>{"robot Ri", "goal Gi", "executed plan",
                                               "cyclist zone", "margin breach"}));
-  EXPECT_EQ(Legend(frame, OverlaySwitches{}, style)[2].rgba, style.executed_rgba);
+  EXPECT_EQ(Legend(frame, OverlaySwitches{}, style)[2].swatches,
+            std::vector<Rgba>{style.executed_rgba});
   OverlaySwitches no_goals;
   no_goals.goals = no_goals.highlights = false;
   EXPECT_EQ(Legend(frame, no_goals, style).size(), 3u);
   EXPECT_TRUE(Legend(OverlayFrame{}, OverlaySwitches{}, style).empty());
+  // Kinds of one group share a line, a swatch each, opaque.
+  frame.ellipses.push_back({{3, 3}, 0.0, 2.0, 1.0, Role::kPha});
+  frame.routes.push_back({{{0, 0}, {1, 1}}, std::nullopt});
+  const std::vector<LegendEntry> grouped = Legend(frame, OverlaySwitches{}, style);
+  ASSERT_EQ(grouped.size(), 5u);
+  EXPECT_EQ(grouped[1].label, "goal Gi, route");
+  EXPECT_EQ(grouped[1].swatches.size(), 2u);
+  EXPECT_EQ(grouped[3].label, "social zones");
+  ASSERT_EQ(grouped[3].swatches.size(), 2u);
+  EXPECT_EQ(grouped[3].swatches[1][3], 1.0f);
 }
 
 TEST(FramePanelTest, PanelLinesWrapAtSpacesToTheWidth) {
