@@ -23,13 +23,17 @@ RenderPipeline::RenderPipeline(const mjModel* model, const RenderSettings& setti
       layout_(LayoutFrame(settings.width, settings.height, settings.side_panel)),
       queues_(static_cast<size_t>(std::max(1, workers))) {
   std::vector<std::promise<void>> ready(queues_.size());
-  for (size_t w = 0; w < queues_.size(); ++w) {
-    threads_.emplace_back(&RenderPipeline::Work, this, static_cast<int>(w), &ready[w]);
-  }
   std::exception_ptr error;
-  for (std::promise<void>& promise : ready) {
+  try {
+    for (size_t w = 0; w < queues_.size(); ++w) {
+      threads_.emplace_back(&RenderPipeline::Work, this, static_cast<int>(w), &ready[w]);
+    }
+  } catch (...) {  // no thread could be started: stop those that were
+    error = std::current_exception();
+  }
+  for (size_t w = 0; w < threads_.size(); ++w) {
     try {
-      promise.get_future().get();
+      ready[w].get_future().get();
     } catch (...) {
       if (error == nullptr) error = std::current_exception();
     }

@@ -101,6 +101,8 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--consistency-weight nan", "--consistency-weight"},
       {"--progress-weight -0.5", "--progress-weight"},
       {"--selection fastest", "--selection"},
+      {"--precision fp8", "--precision"},
+      {"--sampler euler", "--sampler"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];
