@@ -18,6 +18,7 @@
 #include "harness/robot_metrics_json.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
+#include "sage_core/model/gemm_precision.h"
 #include "sage_core/planners/sage_planner.h"
 #include "sage_core/sim/episode_generator.h"
 #include "sage_core/sim/sdd_replay_scenario.h"
@@ -231,8 +232,8 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
     s.String("precision", c.precision);
-    if (c.precision != "float32" && c.precision != "bf16") {
-      s.Fail("precision", "unknown precision '" + c.precision + "' (known: float32, bf16)");
+    if (const std::string problem = GemmPrecisionProblem(c.precision); !problem.empty()) {
+      s.Fail("precision", problem);
     }
     s.RejectUnknown();
   }
@@ -380,8 +381,8 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
       f.String("precision", cell.precision);
-      if (cell.precision != "float32" && cell.precision != "bf16") {
-        f.Fail("precision", "unknown precision '" + cell.precision + "' (known: float32, bf16)");
+      if (const std::string problem = GemmPrecisionProblem(cell.precision); !problem.empty()) {
+        f.Fail("precision", problem);
       }
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }

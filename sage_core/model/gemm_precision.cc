@@ -10,10 +10,16 @@ std::string ToString(GemmPrecision precision) {
   return precision == GemmPrecision::kBfloat16 ? "bf16" : "float32";
 }
 
+std::string GemmPrecisionProblem(const std::string& text) {
+  if (text == "float32" || text == "bf16") return "";
+  return "unknown precision '" + text + "' (known: float32, bf16)";
+}
+
 GemmPrecision ParseGemmPrecision(const std::string& text, const std::string& what) {
-  if (text == "float32") return GemmPrecision::kFloat32;
-  if (text == "bf16") return GemmPrecision::kBfloat16;
-  throw ModelError(what + ": unknown precision '" + text + "' (known: float32, bf16)");
+  if (const std::string problem = GemmPrecisionProblem(text); !problem.empty()) {
+    throw ModelError(what + ": " + problem);
+  }
+  return text == "bf16" ? GemmPrecision::kBfloat16 : GemmPrecision::kFloat32;
 }
 
 bool CpuHasBf16Gemm() {

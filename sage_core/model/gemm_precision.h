@@ -10,7 +10,10 @@ enum class GemmPrecision { kFloat32, kBfloat16 };
 
 // "float32" or "bf16".
 std::string ToString(GemmPrecision precision);
-// Parses "float32" or "bf16"; any other text throws ModelError naming `what`.
+// Empty when `text` names a precision, else "unknown precision '<text>' (known: float32, bf16)":
+// the one message every config reader gives.
+std::string GemmPrecisionProblem(const std::string& text);
+// Parses "float32" or "bf16"; any other text throws ModelError("<what>: <problem>").
 GemmPrecision ParseGemmPrecision(const std::string& text, const std::string& what);
 
 // Whether the CPU has native bf16 dot products (AVX-512 BF16 or AMX) as oneDNN sees them; without

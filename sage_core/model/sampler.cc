@@ -22,10 +22,16 @@ std::string ToString(ReverseUpdate update) {
   return update == ReverseUpdate::kDdim ? "ddim" : "spec";
 }
 
+std::string ReverseUpdateProblem(const std::string& text) {
+  if (text == "spec" || text == "ddim") return "";
+  return "unknown sampler '" + text + "' (known: spec, ddim)";
+}
+
 ReverseUpdate ParseReverseUpdate(const std::string& text, const std::string& what) {
-  if (text == "spec") return ReverseUpdate::kSpec;
-  if (text == "ddim") return ReverseUpdate::kDdim;
-  throw ModelError(what + ": unknown sampler '" + text + "' (known: spec, ddim)");
+  if (const std::string problem = ReverseUpdateProblem(text); !problem.empty()) {
+    throw ModelError(what + ": " + problem);
+  }
+  return text == "ddim" ? ReverseUpdate::kDdim : ReverseUpdate::kSpec;
 }
 
 std::vector<int> ReverseLevels(int steps, int stride) {

@@ -22,7 +22,9 @@ namespace sage {
 // sample's course.
 enum class ReverseUpdate { kSpec, kDdim };
 std::string ToString(ReverseUpdate update);  // "spec" or "ddim"
-// Parses "spec" or "ddim"; other text throws ModelError naming `what`.
+// Empty when `text` names an update, else "unknown sampler '<text>' (known: spec, ddim)".
+std::string ReverseUpdateProblem(const std::string& text);
+// Parses "spec" or "ddim"; other text throws ModelError("<what>: <problem>").
 ReverseUpdate ParseReverseUpdate(const std::string& text, const std::string& what);
 
 struct SamplerOptions {

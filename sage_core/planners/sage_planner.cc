@@ -191,14 +191,14 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   }
   std::string precision = ToString(c.precision);
   f.String("precision", precision);
-  if (precision != "float32" && precision != "bf16") {
-    f.Fail("precision", "unknown precision '" + precision + "' (known: float32, bf16)");
+  if (const std::string problem = GemmPrecisionProblem(precision); !problem.empty()) {
+    f.Fail("precision", problem);
   }
   c.precision = ParseGemmPrecision(precision, what);
   std::string sampler = ToString(c.sampler);
   f.String("sampler", sampler);
-  if (sampler != "spec" && sampler != "ddim") {
-    f.Fail("sampler", "unknown sampler '" + sampler + "' (known: spec, ddim)");
+  if (const std::string problem = ReverseUpdateProblem(sampler); !problem.empty()) {
+    f.Fail("sampler", problem);
   }
   c.sampler = ParseReverseUpdate(sampler, what);
   f.RejectUnknown();

@@ -56,6 +56,8 @@ TEST(Bf16ProjectionTest, PrecisionNamesParseAndUnknownOnesAreRefused) {
     EXPECT_EQ(std::string(e.what()),
               "planner.json: unknown precision 'fp8' (known: float32, bf16)");
   }
+  EXPECT_EQ(GemmPrecisionProblem("float32"), "");
+  EXPECT_EQ(GemmPrecisionProblem(""), "unknown precision '' (known: float32, bf16)");
   EXPECT_EQ(EffectiveGemmPrecision(GemmPrecision::kFloat32), GemmPrecision::kFloat32);
   EXPECT_EQ(EffectiveGemmPrecision(GemmPrecision::kBfloat16),
             CpuHasBf16Gemm() ? GemmPrecision::kBfloat16 : GemmPrecision::kFloat32);

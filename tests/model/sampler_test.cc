@@ -171,6 +171,8 @@ TEST_F(SamplerFixture, DdimUpdateFollowsTheImpliedNoiseByHand) {
   EXPECT_GT((spec.samples - expected).abs().max().item<double>(), 1e-2);
   EXPECT_EQ(ParseReverseUpdate(ToString(ReverseUpdate::kDdim), "x"), ReverseUpdate::kDdim);
   EXPECT_THROW(ParseReverseUpdate("euler", "planner.json"), ModelError);
+  EXPECT_EQ(ReverseUpdateProblem("spec"), "");
+  EXPECT_EQ(ReverseUpdateProblem("Spec"), "unknown sampler 'Spec' (known: spec, ddim)");
 }
 
 }  // namespace
