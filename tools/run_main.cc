@@ -178,6 +178,15 @@ int main(int argc, char** argv) {
   app.add_option("--sf-headway-oncoming-speed", headway.oncoming_speed,
                  "Social Force headway: entities closing faster are left to the forces (m/s)")
       ->capture_default_str();
+  app.add_option("--sf-passage-width", options.social_force.passage.width,
+                 "Social Force: robots take turns in passages narrower than this (m, 0: off)")
+      ->capture_default_str();
+  app.add_option("--sf-passage-hold-back", options.social_force.passage.hold_back,
+                 "Social Force: a robot giving way waits this far short of the passage (m)")
+      ->capture_default_str();
+  app.add_option("--sf-passage-hold-aside", options.social_force.passage.hold_aside,
+                 "Social Force: ... and this far to the right of its course (m)")
+      ->capture_default_str();
   app.add_option("--sf-yield-range", options.social_force.yield_range,
                  "Social Force: a stalled robot this close to a stalled robot of lower index "
                  "backs off (m, 0: off)")

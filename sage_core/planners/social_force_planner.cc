@@ -156,6 +156,7 @@ SocialForcePlanner::SocialForcePlanner(SocialForcePlannerOptions options) : opti
     throw std::invalid_argument("SocialForcePlanner: stall_entity_range_scale: must be in (0, 1]");
   }
   options_.headway.Validate("SocialForcePlanner: ");
+  options_.passage.Validate("SocialForcePlanner: ");
   for (const auto& [value, field, hi] :
        {std::tuple{options_.yield_range, "yield_range", 20.0},
         std::tuple{options_.yield_distance, "yield_distance", 20.0},
@@ -205,6 +206,14 @@ PlanSet SocialForcePlanner::Plan(const Observation& observation, uint64_t /*seed
     a.reactive = true;
     a.stop_at_goal = (a.goal - robot.goal).norm() < 1e-9;
     agents.push_back(a);
+  }
+  // Turns in one-lane passages: a robot giving way stops at its give-way point.
+  const std::vector<std::optional<Eigen::Vector2d>> give_way =
+      PassageGiveWayPoints(observation, options_.passage);
+  for (size_t r = 0; r < num_robots; ++r) {
+    if (!give_way[r]) continue;
+    agents[r].goal = *give_way[r];
+    agents[r].stop_at_goal = true;
   }
   // Robot-robot deadlocks: of two stalled robots face to face (each heads for a goal on the
   // other's side: within 60 degrees of the line between them), the higher index backs off.

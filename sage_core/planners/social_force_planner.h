@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sage_core/planner.h"
+#include "sage_core/planners/one_lane_passage.h"
 #include "sage_core/planners/robot_stall.h"
 #include "sage_core/sim/social_force.h"
 
@@ -29,6 +30,11 @@ struct SocialForcePlannerOptions {
   // crowd then opens for it instead of waiting at the mouth. 1 disables it.
   StallTest stall;
   double stall_entity_range_scale = 0.3;
+  // Turns in one-lane passages (a door, a gap): a robot whose course enters one gives way, short
+  // of its mouth, to a robot of the team coming the other way with the right of way
+  // (one_lane_passage.h). Without it two robots met face to face in the doorway example's 1.2 m
+  // door and held each other there until their limits. width 0 disables it.
+  OneLanePassageRule passage;
   // Robot-robot deadlock (two robots face to face in a door too narrow for both, where the
   // forces balance): a stalled robot within yield_range of a stalled robot of lower index, the
   // two heading for goals on each other's side with a passage narrower than
@@ -39,7 +45,8 @@ struct SocialForcePlannerOptions {
   // the doorway example (two robots meeting in its 1.2 m door), but on the embodied suite at
   // N_r = 3 (controlled / SocialGym-style, seeds 0-15) success is 0.88 / 0.75 without yielding,
   // 0.81 / 0.71 yielding in passages and 0.79 / 0.65 anywhere (yield_passage_width 0): three
-  // robots and a crowd in the bottleneck's gap back off into each other (docs/EMBODIED.md).
+  // robots and a crowd in the bottleneck's gap back off into each other (docs/EMBODIED.md). The
+  // turns above decide before either robot enters, and take N_r = 3 to 0.83.
   double yield_range = 0.0;     // m between the robots' centres
   double yield_distance = 2.0;  // m backed off
   // m: two robots (circles of 0.78 m) with their margins pass in 2 m (the bottleneck's gap is 1.6

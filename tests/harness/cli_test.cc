@@ -94,6 +94,8 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--planner social_force --sf-headway-reaction-time nan", "headway_reaction_time"},
       {"--planner social_force --sf-headway-margin 5", "headway_margin"},
       {"--planner social_force --sf-yield-range -2", "yield_range"},
+      {"--planner social_force --sf-passage-width nan", "passage_width"},
+      {"--planner social_force --sf-passage-hold-back -1", "passage_hold_back"},
       {"--planner social_force --sf-headway-range inf", "headway_range"},
       {"--planner social_force --sf-headway-oncoming-speed -0.1", "headway_oncoming_speed"},
       {"--selection nearest", "--selection"},

@@ -62,30 +62,36 @@ TEST(RoutesEpisodeTest, BaselinesFollowTheRouteThroughTheGapAndTheDoor) {
   }
 }
 
-// The shipped doorway and bottleneck examples, solved by Social Force with yielding on (off by
-// default, SocialForcePlannerOptions::yield_range): in the doorway the two robots meet face to
-// face in the 1.2 m door, where the forces balance; the robot of higher index backs off and both
-// arrive without an at-fault contact. Without yielding both stall in the door.
+// The shipped doorway and bottleneck examples, solved by Social Force as it is by default: the
+// two robots of the doorway come to its 1.2 m door from opposite sides; the one farther from it
+// waits short of the mouth (one_lane_passage.h) while the other passes, and both arrive without an
+// at-fault contact. With the stalled robots' yielding instead (an option) both arrive too; with
+// neither they meet face to face in the door, where the forces balance, until their limits.
 TEST(RoutesEpisodeTest, SocialForceSolvesTheDoorwayAndBottleneckExamples) {
-  // With robots yielding in passages too narrow for both (--sf-yield-range 2); without (the
-  // default) the two robots that meet in the doorway's door deadlock.
+  struct Variant {
+    const char* name;
+    double passage_width;
+    double yield_range;
+  };
   for (const std::string name : {"doorway", "bottleneck"}) {
     const Scenario scenario =
         LoadScenario(std::string(SAGE_SOURCE_DIR) + "/scenarios/" + name + ".json");
-    for (const double yield_range : {2.0, 0.0}) {
-      SCOPED_TRACE(name + " yield_range " + std::to_string(yield_range));
+    for (const Variant& v : {Variant{"default", SocialForcePlannerOptions{}.passage.width, 0.0},
+                             Variant{"yielding", 0.0, 2.0}, Variant{"neither", 0.0, 0.0}}) {
+      SCOPED_TRACE(name + " " + v.name);
       SocialForcePlannerOptions options;
-      options.yield_range = yield_range;
+      options.passage.width = v.passage_width;
+      options.yield_range = v.yield_range;
       SocialForcePlanner planner(options);
       const EpisodeResult result =
           RunEpisode(scenario, planner, EpisodeConfig(), TempDir("example_" + name));
       ASSERT_FALSE(result.failed) << result.failure;
       int successes = 0;
       for (const RobotMetrics& robot : result.robots) successes += robot.success() ? 1 : 0;
-      if (yield_range > 0.0) {
+      if (v.passage_width > 0.0 || v.yield_range > 0.0) {
         EXPECT_EQ(successes, static_cast<int>(result.robots.size()));
       } else if (name == "doorway") {
-        EXPECT_EQ(successes, 0) << "the door deadlocks without yielding";
+        EXPECT_EQ(successes, 0) << "the door deadlocks without turns or yielding";
       }
     }
   }

@@ -7,21 +7,10 @@
 #include <string>
 
 #include "sage_core/planners/social_force_planner.h"
+#include "tests/planners/standing_robot.h"
 
 namespace sage {
 namespace {
-
-RobotObservation StandingRobot(const Eigen::Vector2d& at, const Eigen::Vector2d& goal) {
-  RobotObservation r;
-  r.goal = goal;
-  for (int i = 0; i < kObsSteps; ++i) {
-    r.history[i] = at;
-    r.valid[i] = true;
-  }
-  r.position = at;
-  r.velocity.setZero();
-  return r;
-}
 
 // Two robots standing 1.6 m apart on the x axis, each with its goal 8 m beyond the other; with
 // `door_width` > 0 a wall across x = 0 with a door of that width centred on the axis.
@@ -39,9 +28,16 @@ Observation FaceToFace(double door_width) {
   return obs;
 }
 
-// The options of the doorway example's runs (yielding is off by default).
-SocialForcePlannerOptions Yielding() {
+// Yielding alone (it is off by default), without the turns in one-lane passages that would
+// otherwise keep the two robots out of each other's way (one_lane_passage_test.cc).
+SocialForcePlannerOptions WithoutTurns() {
   SocialForcePlannerOptions options;
+  options.passage.width = 0.0;
+  return options;
+}
+
+SocialForcePlannerOptions Yielding() {
+  SocialForcePlannerOptions options = WithoutTurns();
   options.yield_range = 2.0;
   return options;
 }
@@ -58,8 +54,8 @@ TEST(SocialForceYield, InADoorTheHigherIndexBacksOffAndTheOtherGoesThrough) {
   EXPECT_GT(PlannedDisplacementX(obs, plans, 1), 0.5) << "robot 1 backs away from robot 0";
   EXPECT_GT(PlannedDisplacementX(obs, plans, 0), 0.5) << "robot 0 heads through the door";
 
-  const PlanSet stuck = SocialForcePlanner(SocialForcePlannerOptions{}).Plan(obs, 0);
-  EXPECT_LT(PlannedDisplacementX(obs, stuck, 1), 0.0) << "by default it pushes on";
+  const PlanSet stuck = SocialForcePlanner(WithoutTurns()).Plan(obs, 0);
+  EXPECT_LT(PlannedDisplacementX(obs, stuck, 1), 0.0) << "without yielding it pushes on";
 }
 
 TEST(SocialForceYield, OnOpenFloorNeitherBacksOff) {
