@@ -1,7 +1,8 @@
 # Utilities every layer uses: atomic files, strict JSON, the one bad-input error, SplitMix64,
-# SHA-256, duration text, the git revision. The C++ standard library, nlohmann-json and OpenSSL.
+# SHA-256, duration text, the git revision and the code version. The C++ standard library, nlohmann-json and OpenSSL.
 add_library(sage_common
   atomic_file.cc
+  code_version.cc
   duration_text.cc
   git_revision.cc
   input_file.cc

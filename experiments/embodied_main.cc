@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/code_version.h"
 #include "common/command_line.h"
 #include "common/hash.h"
 #include "common/input_error.h"
@@ -35,7 +36,8 @@ int Error(const std::string& message, int code) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Runs the embodied suite of a config: each cell is one closed-loop MuJoCo episode (planner x "
-      "scene set x N_r x seed) written as <out>/cells/<key>.json; a rerun skips finished cells. "
+      "scene set x N_r x seed) written as <out>/cells/<key>.json; a rerun skips the cells this "
+      "code finished. "
       "Without --shard (or with --merge) the tables are written to <out>/embodied.md and CSVs."};
   std::string config_path, out_dir, shard_text = "0/1", checkpoint;
   std::string data_root = std::string(SAGE_SOURCE_DIR) + "/data";
@@ -55,6 +57,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--data-root", data_root, "folder holding sdd/")->capture_default_str();
   app.add_flag("--progress", progress, "progress line on stderr");
+  sage::CellCodeCheck code;
+  app.add_flag("--any-code", code.any_code,
+               "reuse and merge finished cells of other code versions (a change that cannot "
+               "touch the results)");
   if (const std::optional<int> status = sage::ParseCommandLine(app, argc, argv)) return *status;
 
   try {
@@ -69,6 +75,7 @@ int main(int argc, char** argv) {
       }
     }
     const std::vector<sage::TableCell> cells = sage::EmbodiedCells(config, checkpoint_sha);
+    code.code_version = sage::ExecutableCodeVersion();
     if (!merge) {
       // Data the suite names must exist before any cell runs: a missing file would otherwise
       // become cells "without a scene" and a table with holes.
@@ -94,19 +101,23 @@ int main(int argc, char** argv) {
       context.data_root = data_root;
       context.episodes_dir = out_dir + "/episodes";
       const sage::ShardRunReport report = sage::RunShard(
-          cells, shard, {out_dir, progress, "embodied " + config.name},
+          cells, shard, {out_dir, progress, "embodied " + config.name, code},
           [&](const sage::TableCell& cell) { return sage::RunEmbodiedCell(cell, context); });
-      std::printf("shard %d/%d: %d cells, %d already done, %d run\n", shard.index, shard.count,
-                  report.assigned, report.skipped, report.ran);
+      std::printf("shard %d/%d: %d cells, %d already done, %d run (%d of them rerun: other code)\n",
+                  shard.index, shard.count, report.assigned, report.skipped, report.ran,
+                  report.stale);
       if (*shard_option && shard.count > 1) return 0;  // the merge comes after every shard
     }
     std::vector<std::string> missing;
     const std::vector<nlohmann::json> results =
-        sage::CollectCellResults(cells, out_dir, partial ? &missing : nullptr);
-    const std::string title = missing.empty()
-                                  ? config.name
-                                  : config.name + " (partial: " + std::to_string(results.size()) +
-                                        " of " + std::to_string(cells.size()) + " cells)";
+        sage::CollectCellResults(cells, out_dir, partial ? &missing : nullptr, code);
+    std::string title = missing.empty()
+                            ? config.name
+                            : config.name + " (partial: " + std::to_string(results.size()) +
+                                  " of " + std::to_string(cells.size()) + " cells)";
+    if (const int versions = sage::CountCodeVersions(results); versions > 1) {
+      title += " (cells of " + std::to_string(versions) + " code versions, merged with --any-code)";
+    }
     sage::WriteEmbodiedReports(results, out_dir, title);
     int failed = 0, no_scene = 0;
     for (const auto& r : results) {

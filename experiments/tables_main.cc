@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "common/code_version.h"
 #include "common/command_line.h"
 #include "common/git_revision.h"
 #include "experiments/lib/shard_runner.h"
@@ -19,10 +20,14 @@
 
 namespace {
 
-std::string Provenance(const sage::TableSpec& spec, const sage::RuntimeReport& runtime) {
+std::string Provenance(const sage::TableSpec& spec, const sage::RuntimeReport& runtime,
+                       int code_versions) {
   std::ostringstream out;
   out << "Produced by `sage_tables --table " << spec.name << "` (git " << sage::GitRevision()
       << ", " << runtime.summary() << "; runtimes are CPU wall time per plan on this machine).";
+  if (code_versions > 1) {
+    out << " Cells of " << code_versions << " code versions, merged with --any-code.";
+  }
   if (!spec.checkpoints.empty()) {
     out << " Checkpoints:";
     for (const auto& [key, path] : spec.checkpoints) out << " `" << key << "` = `" << path << "`;";
@@ -46,6 +51,10 @@ int main(int argc, char** argv) {
                  "where cells/<key>.json live (default --out); tables may share one");
   app.add_option("--shard", shard_text, "run only shard i of N (i/N); merge later with --merge");
   app.add_flag("--merge", merge_only, "do not run cells: collect finished cells and write");
+  sage::CellCodeCheck code;
+  app.add_flag("--any-code", code.any_code,
+               "reuse and merge finished cells of other code versions (a change that cannot "
+               "touch the results)");
   // 0 would read as "not given" below (TableOverrides), so only values that override are taken.
   app.add_option("--subset", overrides.subset, "windows per cell (every k-th; overrides config)")
       ->check(CLI::Range(1, 100000000));
@@ -93,26 +102,30 @@ int main(int argc, char** argv) {
     const std::vector<sage::TableCell> cells = sage::TableCells(spec);
     if (cells_dir.empty()) cells_dir = out_dir;
 
+    code.code_version = sage::ExecutableCodeVersion();
     if (!merge_only) {
       sage::TableCellRunner runner(runner_options);
       sage::ShardRunOptions options;
       options.out_dir = cells_dir;
       options.progress = progress;
       options.label = spec.name;
+      options.code = code;
       const sage::ShardRunReport report = sage::RunShard(
           cells, shard, options,
           [&runner](const sage::TableCell& cell) { return runner.Run(cell.config); });
       std::cerr << "sage_tables: " << spec.name << " shard " << shard.index << "/" << shard.count
-                << ": " << report.ran << " cells run, " << report.skipped
-                << " already finished, of " << report.assigned << "\n";
+                << ": " << report.ran << " cells run (" << report.stale
+                << " of them rerun: other code), " << report.skipped << " already finished, of "
+                << report.assigned << "\n";
       if (!shard_text.empty()) return 0;  // merge separately once every shard is done
     }
-    const std::vector<nlohmann::json> results = sage::CollectCellResults(cells, cells_dir);
+    const std::vector<nlohmann::json> results =
+        sage::CollectCellResults(cells, cells_dir, nullptr, code);
     const std::vector<sage::RowValues> rows = sage::AggregateRows(spec, cells, results);
     const auto paper = sage::LoadPaperValues(
         (std::filesystem::path(spec_path).parent_path() / "paper_values.json").string(), spec.name);
-    const sage::TableFiles files =
-        sage::WriteTableOutputs(spec, rows, paper, out_dir, Provenance(spec, runtime));
+    const sage::TableFiles files = sage::WriteTableOutputs(
+        spec, rows, paper, out_dir, Provenance(spec, runtime, sage::CountCodeVersions(results)));
     std::cerr << "sage_tables: wrote " << files.csv << ", " << files.markdown
               << (files.plot.empty() ? "" : ", " + files.plot) << "\n";
     return 0;

@@ -40,6 +40,19 @@ void CheckKeys(const std::vector<TableCell>& cells) {
   }
 }
 
+// A finished cell's result; a file that does not parse (written by something else: the runner
+// writes atomically) throws naming it.
+nlohmann::json ReadResult(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read the cell result");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a cell result (" + e.what() +
+                             "); delete it and rerun its shard");
+  }
+}
+
 }  // namespace
 
 ShardSpec ParseShard(const std::string& text) {
@@ -66,6 +79,21 @@ std::string CellResultPath(const std::string& out_dir, const TableCell& cell) {
   return (fs::path(out_dir) / "cells" / (cell.key + ".json")).string();
 }
 
+bool CellCodeCheck::Accepts(const nlohmann::json& result) const {
+  if (code_version.empty() || any_code) return true;
+  const auto it = result.find("code_version");
+  return it != result.end() && it->is_string() && it->get<std::string>() == code_version;
+}
+
+int CountCodeVersions(const std::vector<nlohmann::json>& results) {
+  std::set<std::string> versions;
+  for (const nlohmann::json& r : results) {
+    const auto it = r.find("code_version");
+    versions.insert(it != r.end() && it->is_string() ? it->get<std::string>() : "");
+  }
+  return static_cast<int>(versions.size());
+}
+
 ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& shard,
                         const ShardRunOptions& options,
                         const std::function<nlohmann::json(const TableCell&)>& run_cell) {
@@ -76,9 +104,13 @@ ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& sh
   for (size_t p = 0; p < cells.size(); ++p) {
     if (static_cast<int>(p % static_cast<size_t>(shard.count)) != shard.index) continue;
     ++report.assigned;
-    if (fs::exists(CellResultPath(options.out_dir, cells[p]))) {
+    const std::string path = CellResultPath(options.out_dir, cells[p]);
+    if (!fs::exists(path)) {
+      todo.push_back(&cells[p]);
+    } else if (options.code.Accepts(ReadResult(path))) {
       ++report.skipped;
     } else {
+      ++report.stale;
       todo.push_back(&cells[p]);
     }
   }
@@ -87,6 +119,7 @@ ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& sh
     nlohmann::json result = run_cell(*cell);
     result["key"] = cell->key;
     result["config"] = cell->config;
+    if (!options.code.code_version.empty()) result["code_version"] = options.code.code_version;
     WriteFileAtomically(CellResultPath(options.out_dir, *cell), result.dump(1) + "\n");
     ++report.ran;
     if (options.progress) {
@@ -95,9 +128,10 @@ ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& sh
       const double rate = report.ran / std::max(elapsed, 1e-9);
       const double eta = (static_cast<double>(todo.size()) - report.ran) / rate;
       std::fprintf(stderr,
-                   "[%s] shard %d/%d: %d/%zu cells (%d done before)  %.2f cells/min  ETA %s\n",
+                   "[%s] shard %d/%d: %d/%zu cells (%d done before, %d rerun: other code)  %.2f "
+                   "cells/min  ETA %s\n",
                    options.label.c_str(), shard.index, shard.count, report.ran, todo.size(),
-                   report.skipped, rate * 60.0, DurationText(eta).c_str());
+                   report.skipped, report.stale, rate * 60.0, DurationText(eta).c_str());
     }
   }
   return report;
@@ -105,27 +139,28 @@ ShardRunReport RunShard(const std::vector<TableCell>& cells, const ShardSpec& sh
 
 std::vector<nlohmann::json> CollectCellResults(const std::vector<TableCell>& cells,
                                                const std::string& out_dir,
-                                               std::vector<std::string>* missing_out) {
+                                               std::vector<std::string>* missing_out,
+                                               const CellCodeCheck& code) {
   CheckKeys(cells);
   std::vector<nlohmann::json> results;
   std::vector<std::string> missing;
   for (const TableCell& cell : cells) {
     const std::string path = CellResultPath(out_dir, cell);
-    std::ifstream in(path);
-    if (!in) {
+    if (!fs::exists(path)) {
       missing.push_back(cell.key);
       continue;
     }
-    nlohmann::json result;
-    try {
-      result = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(path + ": not a cell result (" + e.what() +
-                               "); delete it and rerun its shard");
-    }
+    nlohmann::json result = ReadResult(path);
     if (result.value("config", nlohmann::json()) != cell.config) {
       throw std::runtime_error(path + ": config: differs from the table's cell '" + cell.key +
                                "'; use a fresh --out folder after changing a table");
+    }
+    if (!code.Accepts(result)) {
+      throw std::runtime_error(path + ": code_version: run by other code (" +
+                               result.value("code_version", std::string("none recorded")) +
+                               ") than this program (" + code.code_version +
+                               "); rerun its shard, or merge with --any-code if the change cannot "
+                               "touch the results");
     }
     results.push_back(std::move(result));
   }

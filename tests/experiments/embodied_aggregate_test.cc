@@ -143,11 +143,11 @@ TEST(EmbodiedAggregateTest, TwoShardsAggregateToTheSameTablesAsOneRun) {
   const std::string sharded = EmbodiedTempDir("sharded"), whole = EmbodiedTempDir("whole");
   for (int i = 0; i < 2; ++i) {
     const EmbodiedRunContext context = SmokeContext(sharded);
-    RunShard(cells, {i, 2}, {sharded, false, "t"},
+    RunShard(cells, {i, 2}, {sharded, false, "t", {}},
              [&](const TableCell& c) { return RunEmbodiedCell(c, context); });
   }
   const EmbodiedRunContext context = SmokeContext(whole);
-  RunShard(cells, {0, 1}, {whole, false, "t"},
+  RunShard(cells, {0, 1}, {whole, false, "t", {}},
            [&](const TableCell& c) { return RunEmbodiedCell(c, context); });
   const auto a = CollectCellResults(cells, sharded), b = CollectCellResults(cells, whole);
   ASSERT_EQ(a.size(), b.size());

@@ -337,9 +337,9 @@ TEST(EmbodiedSuiteTest, APlannerThatThrowsOrReturnsNanIsAFailedEpisodeAndTheRunG
     }
   }
   ASSERT_EQ(cells.size(), 3u);  // constant_velocity, constant_velocity_goal, social_force
-  const ShardRunReport report = RunShard(cells, {0, 1}, {out, false, "t"}, [&](const TableCell& c) {
-    return RunEmbodiedCell(c, context);
-  });
+  const ShardRunReport report =
+      RunShard(cells, {0, 1}, {out, false, "t", {}},
+               [&](const TableCell& c) { return RunEmbodiedCell(c, context); });
   EXPECT_EQ(report.ran, 3);
   const std::vector<nlohmann::json> results = CollectCellResults(cells, out);
   EXPECT_EQ(results[0]["status"], "failed");

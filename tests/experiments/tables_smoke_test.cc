@@ -101,7 +101,7 @@ TEST_P(TablesSmoke, EveryColumnIsFilledAndFinite) {
   // One cell folder for all tables: cells with the same config are shared, as in real runs.
   const std::string cells_dir = root_ + "/cells";
   TableCellRunner runner(RunnerOptions());
-  RunShard(cells, {0, 1}, {cells_dir, false, name},
+  RunShard(cells, {0, 1}, {cells_dir, false, name, {}},
            [&runner](const TableCell& cell) { return runner.Run(cell.config); });
   const std::vector<RowValues> rows =
       AggregateRows(spec, cells, CollectCellResults(cells, cells_dir));
@@ -181,20 +181,20 @@ TEST_F(TablesSmoke, ResumeAfterAKilledShardGivesTheSameMergedTable) {
   fs::remove_all(killed);
   TableCellRunner runner(RunnerOptions());
   auto run = [&runner](const TableCell& cell) { return runner.Run(cell.config); };
-  RunShard(cells, {0, 1}, {whole, false, "whole"}, run);
+  RunShard(cells, {0, 1}, {whole, false, "whole", {}}, run);
 
   // Shard 0 of 2 completes; shard 1 is killed after its first cell, then rerun.
-  EXPECT_EQ(RunShard(cells, {0, 2}, {killed, false, "s0"}, run).ran,
+  EXPECT_EQ(RunShard(cells, {0, 2}, {killed, false, "s0", {}}, run).ran,
             static_cast<int>((cells.size() + 1) / 2));
   int calls = 0;
-  EXPECT_THROW(RunShard(cells, {1, 2}, {killed, false, "s1"},
+  EXPECT_THROW(RunShard(cells, {1, 2}, {killed, false, "s1", {}},
                         [&](const TableCell& cell) {
                           if (calls++ == 1) throw std::runtime_error("killed");
                           return runner.Run(cell.config);
                         }),
                std::runtime_error);
   EXPECT_THROW(CollectCellResults(cells, killed), std::runtime_error);  // a cell is missing
-  const ShardRunReport resumed = RunShard(cells, {1, 2}, {killed, false, "s1"}, run);
+  const ShardRunReport resumed = RunShard(cells, {1, 2}, {killed, false, "s1", {}}, run);
   EXPECT_EQ(resumed.skipped, 1);
   EXPECT_EQ(resumed.ran, resumed.assigned - 1);
 
