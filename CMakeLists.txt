@@ -33,6 +33,7 @@ option(SAGE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # scripts/fuzz.sh the libFuzzer targets of tests/fuzz/ with SAGE_FUZZ (clang).
 option(SAGE_SANITIZE "Compile everything with AddressSanitizer and UBSan" OFF)
 option(SAGE_FUZZ "Build the libFuzzer targets (clang), everything with ASan and UBSan" OFF)
+option(SAGE_BUILD_PYTHON "Build the Python package sage_harness (pybind11)" ON)
 if(SAGE_SANITIZE OR SAGE_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
@@ -77,6 +78,20 @@ add_subdirectory(sage_core)
 add_subdirectory(harness)
 add_subdirectory(tools)
 add_subdirectory(experiments)
+
+# Not under the sanitizers: an instrumented extension needs the runtime preloaded into Python.
+if(SAGE_BUILD_PYTHON AND NOT SAGE_SANITIZE AND NOT SAGE_FUZZ)
+  # Debian's interpreter, where python3-numpy and python3-pytest are, rather than a pyenv or
+  # virtual environment that happens to come first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+  set(SAGE_PYTHON ON)
+  add_subdirectory(python)
+endif()
 
 if(SAGE_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -42,3 +42,15 @@ add_test(NAME LayerDependencies COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_laye
          ${PROJECT_SOURCE_DIR})
 add_test(NAME LayerDependencies.RejectsAnUpwardInclude
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh --self-test)
+
+# The Python package's tests (pytest), one ctest test per file, against the build tree's package.
+if(SAGE_PYTHON)
+  file(GLOB sage_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${sage_python_tests})
+    get_filename_component(name ${test_file} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SAGE_SOURCE_DIR=${PROJECT_SOURCE_DIR};SAGE_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endif()

@@ -1,0 +1,30 @@
+# The Python package sage_harness: the pybind11 extension sage_harness._core over the harness
+# (Torch-free) and the pure-Python modules beside it, assembled in <build>/python so that
+# `PYTHONPATH=<build>/python` imports it from the build tree; `cmake --install` copies it to
+# SAGE_PYTHON_INSTALL_DIR.
+pybind11_add_module(sage_python_core MODULE NO_EXTRAS
+  bindings/module.cc
+  bindings/execute_plan_bindings.cc
+  bindings/python_errors.cc
+  bindings/scenario_bindings.cc
+)
+target_include_directories(sage_python_core PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sage_python_core PRIVATE sage_harness sage_mjcf sage_world sage_common
+                      Python3::NumPy)
+set(sage_python_dir ${CMAKE_BINARY_DIR}/python/sage_harness)
+set_target_properties(sage_python_core PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${sage_python_dir})
+
+file(GLOB sage_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sage_harness/*.py)
+foreach(source ${sage_python_sources})
+  get_filename_component(name ${source} NAME)
+  configure_file(${source} ${sage_python_dir}/${name} COPYONLY)
+endforeach()
+
+# Under the install prefix where Debian's interpreter looks (/usr/local/lib/python3.X/dist-packages
+# by default), not in the distribution's own /usr/lib/python3/dist-packages.
+set(SAGE_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE PATH "where cmake --install puts sage_harness (relative: under the install prefix)")
+install(TARGETS sage_python_core LIBRARY DESTINATION ${SAGE_PYTHON_INSTALL_DIR}/sage_harness)
+install(FILES ${sage_python_sources} DESTINATION ${SAGE_PYTHON_INSTALL_DIR}/sage_harness)
