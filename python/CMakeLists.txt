@@ -4,8 +4,13 @@
 # SAGE_PYTHON_INSTALL_DIR.
 pybind11_add_module(sage_python_core MODULE NO_EXTRAS
   bindings/module.cc
+  bindings/episode_arguments.cc
   bindings/execute_plan_bindings.cc
+  bindings/observation_arrays.cc
+  bindings/plan_arrays.cc
   bindings/python_errors.cc
+  bindings/python_planner.cc
+  bindings/run_episode_bindings.cc
   bindings/scenario_bindings.cc
 )
 target_include_directories(sage_python_core PRIVATE ${PROJECT_SOURCE_DIR})

@@ -3,61 +3,22 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 
-#include "common/number_format.h"
 #include "harness/episode.h"
 #include "harness/fixed_plan_planner.h"
-#include "harness/mujoco_handles.h"
 #include "harness/plan_file.h"
 #include "harness/robot_metrics_json.h"
+#include "python/bindings/episode_arguments.h"
+#include "python/bindings/plan_arrays.h"
 #include "world/scenario.h"
 
 namespace sage::python {
 namespace {
 
 namespace py = pybind11;
-
-std::string ShapeText(const py::array& a) {
-  std::string text = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
-  return text + (a.ndim() == 1 ? ",)" : ")");
-}
-
-// The plan from a float array [N_r, 12, 2] (m/s, world frame), checked as a plan file is: bad
-// shapes and non-finite values raise InputError naming the element, before anything runs.
-PlanFile PlanFromArray(const py::array& velocities, const Scenario& scenario) {
-  const auto n = static_cast<py::ssize_t>(scenario.robots.size());
-  if (velocities.ndim() != 3 || velocities.shape(0) != n || velocities.shape(1) != kPredSteps ||
-      velocities.shape(2) != 2) {
-    throw InputError("velocities: expected shape (" + std::to_string(n) + ", " +
-                     std::to_string(kPredSteps) + ", 2) for the scenario's " + std::to_string(n) +
-                     " robots, got " + ShapeText(velocities));
-  }
-  const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(velocities);
-  if (!v) throw InputError("velocities: expected an array of numbers");
-  const auto a = v.unchecked<3>();
-  PlanFile plan;
-  plan.robots.resize(scenario.robots.size());
-  for (py::ssize_t j = 0; j < n; ++j) {
-    for (py::ssize_t t = 0; t < kPredSteps; ++t) {
-      for (py::ssize_t c = 0; c < 2; ++c) {
-        if (!std::isfinite(a(j, t, c))) {
-          throw InputError("velocities[" + std::to_string(j) + ", " + std::to_string(t) + ", " +
-                           std::to_string(c) + "]: not a finite number");
-        }
-      }
-      plan.robots[j][t] = Eigen::Vector2d(a(j, t, 0), a(j, t, 1));
-    }
-  }
-  return plan;
-}
-
-py::object JsonToPython(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
 
 py::dict PlanCheckArrays(const std::vector<RobotPlanCheck>& checks) {
   const auto n = static_cast<py::ssize_t>(checks.size());
@@ -108,20 +69,15 @@ py::dict PlanCheckArrays(const std::vector<RobotPlanCheck>& checks) {
   return out;
 }
 
-py::dict ExecutePlan(const Scenario& scenario, const py::array& velocities,
+py::dict ExecutePlan(const Scenario& scenario, const py::object& velocities,
                      const std::string& out_dir, std::optional<uint64_t> seed,
                      std::optional<double> duration) {
-  FixedPlanPlanner planner(PlanFromArray(velocities, scenario), "velocities");
-  EpisodeConfig config;  // sage_run's defaults, so the numbers equal its --plan-file run's
+  PlanFile plan;
+  plan.robots = VelocitiesFromArray(velocities, scenario.robots.size(), "velocities");
+  FixedPlanPlanner planner(std::move(plan), "velocities");
+  // sage_run's defaults, so the numbers equal its --plan-file run's.
+  EpisodeConfig config = EpisodeConfigFromArguments(seed, duration);
   config.open_loop = true;
-  config.seed = seed;
-  if (duration) {
-    if (!std::isfinite(*duration) || *duration <= 0.0) {
-      throw InputError("duration: must be a positive number of seconds, got " +
-                       FormatNumber(*duration));
-    }
-    config.duration = *duration;
-  }
   config.provenance["plan"] = "numpy array (sage_harness.execute_plan)";
   EpisodeResult result;
   {
@@ -129,14 +85,8 @@ py::dict ExecutePlan(const Scenario& scenario, const py::array& velocities,
     py::gil_scoped_release release;
     result = RunEpisode(scenario, planner, config, out_dir);
   }
-  py::dict out = PlanCheckArrays(result.plan_check);
-  py::list robots;
-  for (const RobotMetrics& m : result.robots) robots.append(JsonToPython(RobotMetricsJson(m)));
-  out["robots"] = robots;
-  out["failed"] = result.failed;
-  out["failure"] = result.failure;
-  out["sim_time"] = result.sim_time;
-  out["out_dir"] = result.out_dir;
+  py::dict out = EpisodeResultToPython(result);
+  for (const auto& [key, value] : PlanCheckArrays(result.plan_check)) out[key] = value;
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include "python/bindings/execute_plan_bindings.h"
 #include "python/bindings/python_errors.h"
+#include "python/bindings/run_episode_bindings.h"
 #include "python/bindings/scenario_bindings.h"
 
 PYBIND11_MODULE(_core, m) {
@@ -11,4 +12,5 @@ PYBIND11_MODULE(_core, m) {
   sage::python::BindErrors(m);
   sage::python::BindScenario(m);
   sage::python::BindExecutePlan(m);
+  sage::python::BindRunEpisode(m);
 }

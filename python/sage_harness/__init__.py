@@ -15,6 +15,7 @@ from ._core import (  # noqa: F401  (re-exported)
     execute_plan,
     load_scenario,
     parse_scenario,
+    run_episode,
 )
 
 __all__ = [
@@ -24,6 +25,7 @@ __all__ = [
     "execute_plan",
     "load_scenario",
     "parse_scenario",
+    "run_episode",
     "scenario_from_dict",
     "scenario_to_dict",
 ]

@@ -1,0 +1,18 @@
+// Plans between numpy and the harness: a float array [N_r, 12, 2] of world-frame velocities
+// (m/s at 0.4 s steps), checked as plan files are, into the robots' velocity sequences.
+#pragma once
+
+#include <pybind11/numpy.h>
+
+#include <string>
+
+#include "sage_core/plan.h"
+
+namespace sage::python {
+
+// Throws InputError("<what>: expected shape (N_r, 12, 2) ...") for another shape or a
+// non-numeric array, and "<what>[j, t, c]: not a finite number" for NaN or infinity.
+JointSample VelocitiesFromArray(const pybind11::handle& velocities, size_t num_robots,
+                                const std::string& what);
+
+}  // namespace sage::python
