@@ -4,6 +4,7 @@
 # SAGE_PYTHON_INSTALL_DIR.
 pybind11_add_module(sage_python_core MODULE NO_EXTRAS
   bindings/module.cc
+  bindings/env_bindings.cc
   bindings/episode_arguments.cc
   bindings/execute_plan_bindings.cc
   bindings/observation_arrays.cc
@@ -12,6 +13,7 @@ pybind11_add_module(sage_python_core MODULE NO_EXTRAS
   bindings/python_planner.cc
   bindings/run_episode_bindings.cc
   bindings/scenario_bindings.cc
+  bindings/stepwise_episode.cc
 )
 target_include_directories(sage_python_core PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sage_python_core PRIVATE sage_harness sage_mjcf sage_world sage_common
@@ -20,11 +22,19 @@ set(sage_python_dir ${CMAKE_BINARY_DIR}/python/sage_harness)
 set_target_properties(sage_python_core PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${sage_python_dir})
 
+# The pure-Python modules are copied at build time, so that an edit reaches the build tree's
+# package with the next build.
 file(GLOB sage_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sage_harness/*.py)
+set(sage_python_copies)
 foreach(source ${sage_python_sources})
   get_filename_component(name ${source} NAME)
-  configure_file(${source} ${sage_python_dir}/${name} COPYONLY)
+  add_custom_command(OUTPUT ${sage_python_dir}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${source} ${sage_python_dir}/${name}
+                     DEPENDS ${source})
+  list(APPEND sage_python_copies ${sage_python_dir}/${name})
 endforeach()
+add_custom_target(sage_python_package ALL DEPENDS ${sage_python_copies})
+add_dependencies(sage_python_core sage_python_package)
 
 # Under the install prefix where Debian's interpreter looks (/usr/local/lib/python3.X/dist-packages
 # by default), not in the distribution's own /usr/lib/python3/dist-packages.

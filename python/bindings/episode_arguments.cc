@@ -1,6 +1,8 @@
 #include "python/bindings/episode_arguments.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "common/input_error.h"
 #include "common/number_format.h"
@@ -22,6 +24,20 @@ EpisodeConfig EpisodeConfigFromArguments(std::optional<uint64_t> seed,
     config.duration = *duration;
   }
   return config;
+}
+
+std::unique_ptr<RecordingHook> VideoRecorder(const std::string& video, const Scenario& scenario,
+                                             EpisodeConfig& config) {
+  if (video.empty()) return nullptr;
+  RecorderOptions options;
+  options.fps = 20.0;
+  options.mp4_path = video;
+  options.duration = config.duration > 0.0 ? config.duration : scenario.duration;
+  const std::filesystem::path folder = std::filesystem::path(video).parent_path();
+  if (!folder.empty()) std::filesystem::create_directories(folder);
+  config.offscreen_width = std::max(config.offscreen_width, options.width);
+  config.offscreen_height = std::max(config.offscreen_height, options.height);
+  return std::make_unique<RecordingHook>(options);
 }
 
 py::object JsonToPython(const nlohmann::ordered_json& json) {

@@ -4,10 +4,14 @@
 
 #include <pybind11/pybind11.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "harness/episode_types.h"
+#include "harness/recording_hook.h"
+#include "world/scenario.h"
 
 namespace sage::python {
 
@@ -15,6 +19,12 @@ namespace sage::python {
 // scenario's); throws InputError("duration: ...") for a duration that is not a positive number.
 EpisodeConfig EpisodeConfigFromArguments(std::optional<uint64_t> seed,
                                          std::optional<double> duration);
+
+// The recorder of an MP4 at `video` (20 frames/s, 640x480, the default overlays) over the
+// episode's duration, its folder created, the offscreen buffer in `config` made big enough; null
+// when `video` is empty.
+std::unique_ptr<RecordingHook> VideoRecorder(const std::string& video, const Scenario& scenario,
+                                             EpisodeConfig& config);
 
 // JSON as Python dicts, lists and numbers (through Python's json module).
 pybind11::object JsonToPython(const nlohmann::ordered_json& json);

@@ -2,6 +2,7 @@
 // python/sage_harness/ re-exports it with the pure-Python helpers.
 #include <pybind11/pybind11.h>
 
+#include "python/bindings/env_bindings.h"
 #include "python/bindings/execute_plan_bindings.h"
 #include "python/bindings/python_errors.h"
 #include "python/bindings/run_episode_bindings.h"
@@ -13,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   sage::python::BindScenario(m);
   sage::python::BindExecutePlan(m);
   sage::python::BindRunEpisode(m);
+  sage::python::BindStepwiseEpisode(m);
 }

@@ -32,19 +32,7 @@ py::dict RunWithPythonPlanner(const Scenario& scenario, const py::object& planne
   EpisodeConfig config = EpisodeConfigFromArguments(seed, duration);
   config.provenance["planner"] = "Python callable " + name;
   PythonPlanner python_planner(planner, name);
-  std::unique_ptr<RecordingHook> recorder;
-  if (!video.empty()) {
-    RecorderOptions options;
-    options.fps = 20.0;
-    options.mp4_path = video;
-    options.duration = duration ? *duration : scenario.duration;
-    std::filesystem::create_directories(std::filesystem::path(video).parent_path().empty()
-                                            ? std::filesystem::path(".")
-                                            : std::filesystem::path(video).parent_path());
-    config.offscreen_width = std::max(config.offscreen_width, options.width);
-    config.offscreen_height = std::max(config.offscreen_height, options.height);
-    recorder = std::make_unique<RecordingHook>(options);
-  }
+  std::unique_ptr<RecordingHook> recorder = VideoRecorder(video, scenario, config);
   EpisodeResult result;
   {
     py::gil_scoped_release release;  // the planner takes it back for each call

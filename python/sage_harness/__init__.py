@@ -8,6 +8,7 @@ message names the file or argument and the field, as the command-line programs' 
 
 import json as _json
 
+from .env import Env  # noqa: F401  (re-exported)
 from ._core import (  # noqa: F401  (re-exported)
     InputError,
     Scenario,
@@ -19,6 +20,7 @@ from ._core import (  # noqa: F401  (re-exported)
 )
 
 __all__ = [
+    "Env",
     "InputError",
     "Scenario",
     "build_mjcf",

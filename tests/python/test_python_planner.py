@@ -2,7 +2,6 @@
 see, its robots reach their goals, the episode writes the usual logs and video, and its errors
 come back to the caller."""
 
-import importlib.util
 import json
 
 import numpy as np
@@ -11,26 +10,8 @@ import pytest
 import sage_harness as sh
 
 
-def load_example(source_dir):
-    spec = importlib.util.spec_from_file_location(
-        "goal_seeking_planner", source_dir / "examples" / "goal_seeking_planner.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-@pytest.fixture
-def one_robot(source_dir):
-    """The open example's robot 0 alone: 14 m diagonally across an empty arena."""
-    d = json.loads((source_dir / "scenarios" / "open.json").read_text())
-    d["robots"] = d["robots"][:1]
-    d["entities"] = []
-    return sh.scenario_from_dict(d, "one_robot")
-
-
-def test_the_example_planner_reaches_the_goal_and_the_episode_is_logged(source_dir, tmp_path,
-                                                                        one_robot):
-    example = load_example(source_dir)
+def test_the_example_planner_reaches_the_goal_and_the_episode_is_logged(tmp_path, one_robot,
+                                                                        example):
     seen = []
 
     def planner(observation, seed):
@@ -87,8 +68,7 @@ def test_a_result_that_is_not_a_plan_raises_input_error(tmp_path, one_robot):
     assert not (tmp_path / "c").exists()
 
 
-def test_the_episode_can_be_recorded(source_dir, tmp_path, one_robot):
-    example = load_example(source_dir)
+def test_the_episode_can_be_recorded(tmp_path, one_robot, example):
     video = tmp_path / "episode.mp4"
     result = sh.run_episode(one_robot, example.goal_seeking_planner, str(tmp_path / "out"),
                             duration=2.0, video=str(video))
