@@ -14,7 +14,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libpng-dev
   libssl-dev libgtest-dev libbenchmark-dev
   ffmpeg gnuplot-nox
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
 )
 
 missing=()

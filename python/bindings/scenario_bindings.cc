@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mjcf/scene_builder.h"
+#include "python/bindings/observation_arrays.h"
 #include "world/scenario.h"
 
 namespace sage::python {
@@ -60,6 +61,16 @@ void BindScenario(py::module_& m) {
             return out;
           },
           "robot start headings, float64 [N_r], rad")
+      .def_property_readonly(
+          "obstacles",
+          [](const Scenario& s) -> py::object {
+            Observation walls;
+            walls.obstacles = MakeLayout(s.layout).obstacles;
+            const py::dict observation = ObservationToPython(walls);
+            return observation["obstacles"];
+          },
+          "the layout's static obstacles as in an observation: shape [N_o] (0 box, 1 cylinder), "
+          "center [N_o, 2], half_extents [N_o, 2], yaw [N_o], radius [N_o]")
       .def("to_json", &ScenarioToJson, "the scenario as sage-scenario/1 JSON text")
       .def("__repr__", [](const Scenario& s) {
         return "<sage_harness.Scenario '" + s.name +

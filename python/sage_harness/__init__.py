@@ -9,6 +9,7 @@ message names the file or argument and the field, as the command-line programs' 
 import json as _json
 
 from .env import Env  # noqa: F401  (re-exported)
+from .logs import EpisodeLogs, TickLog, read_episode  # noqa: F401  (re-exported)
 from ._core import (  # noqa: F401  (re-exported)
     InputError,
     Scenario,
@@ -20,6 +21,7 @@ from ._core import (  # noqa: F401  (re-exported)
 )
 
 __all__ = [
+    "EpisodeLogs",
     "Env",
     "InputError",
     "Scenario",
@@ -27,9 +29,11 @@ __all__ = [
     "execute_plan",
     "load_scenario",
     "parse_scenario",
+    "read_episode",
     "run_episode",
     "scenario_from_dict",
     "scenario_to_dict",
+    "TickLog",
 ]
 
 
