@@ -3,8 +3,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "common/input_error.h"
 
 namespace sage::python {
 namespace {
@@ -42,7 +46,194 @@ std::pair<Points, py::array_t<bool>> HistoryArrays(const std::vector<Agent>& age
   return {history, valid};
 }
 
+using Floats = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string ShapeText(const std::vector<py::ssize_t>& shape) {
+  std::string text = "(";
+  for (size_t i = 0; i < shape.size(); ++i) {
+    text += (i ? ", " : "") + (shape[i] < 0 ? std::string("n") : std::to_string(shape[i]));
+  }
+  return text + (shape.size() == 1 ? ",)" : ")");
+}
+
+// group[key] as a float array of `shape` (-1: any length, fixed by the first such array in
+// `n`), every value finite.
+Floats FloatArray(const py::dict& group, const std::string& prefix, const char* key,
+                  std::vector<py::ssize_t> shape, py::ssize_t& n) {
+  const std::string name = prefix + key;
+  if (!group.contains(key)) throw InputError(name + ": missing");
+  const py::array any = py::array::ensure(group[key]);
+  const Floats a = any ? Floats::ensure(any) : Floats();
+  if (!a) throw InputError(name + ": expected an array of numbers");
+  for (py::ssize_t& d : shape) {
+    if (d < 0 && n >= 0) d = n;
+  }
+  bool match = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (size_t i = 0; match && i < shape.size(); ++i) {
+    match = shape[i] < 0 || a.shape(i) == shape[i];
+  }
+  if (!match) {
+    std::vector<py::ssize_t> got(a.shape(), a.shape() + a.ndim());
+    throw InputError(name + ": expected shape " + ShapeText(shape) + ", got " + ShapeText(got));
+  }
+  if (n < 0 && a.ndim() > 0) n = a.shape(0);
+  const double* data = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(data[i]))
+      throw InputError(name + ": not finite at flat index " + std::to_string(i));
+  }
+  return a;
+}
+
+py::dict Group(const py::dict& observation, const char* key, bool required) {
+  if (!observation.contains(key)) {
+    if (required) throw InputError(std::string("observation.") + key + ": missing");
+    return py::dict();
+  }
+  const py::object group = observation[key];
+  if (!py::isinstance<py::dict>(group)) {
+    throw InputError(std::string("observation.") + key + ": expected a dict of arrays");
+  }
+  return group.cast<py::dict>();
+}
+
+template <typename Agent>
+void ReadHistories(const py::dict& group, const std::string& prefix, py::ssize_t& n,
+                   std::vector<Agent>& agents) {
+  const Floats history = FloatArray(group, prefix, "history", {-1, kObsSteps, 2}, n);
+  agents.resize(static_cast<size_t>(n));
+  const py::object mask_object =
+      group.contains("history_valid") ? py::object(group["history_valid"]) : py::object(py::none());
+  if (mask_object.is_none()) throw InputError(prefix + "history_valid: missing");
+  const auto mask =
+      py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(mask_object);
+  if (!mask || mask.ndim() != 2 || mask.shape(0) != n || mask.shape(1) != kObsSteps) {
+    throw InputError(prefix + "history_valid: expected a bool array of shape " +
+                     ShapeText({n, kObsSteps}));
+  }
+  const auto h = history.unchecked<3>();
+  const auto m = mask.unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    for (py::ssize_t t = 0; t < kObsSteps; ++t) {
+      agents[i].history[t] = Eigen::Vector2d(h(i, t, 0), h(i, t, 1));
+      agents[i].valid[t] = m(i, t);
+    }
+  }
+}
+
+Eigen::Vector2d Row(const Floats& a, py::ssize_t i) {
+  const auto v = a.unchecked<2>();
+  return Eigen::Vector2d(v(i, 0), v(i, 1));
+}
+
 }  // namespace
+
+Observation ObservationFromPython(const py::dict& dict) {
+  Observation obs;
+  if (dict.contains("time")) obs.time = dict["time"].cast<double>();
+  if (dict.contains("profile")) {
+    const py::dict p = Group(dict, "profile", true);
+    SafetyProfile& s = obs.profile;
+    if (p.contains("name")) s.name = p["name"].cast<std::string>();
+    for (const auto& [key, field] : {std::pair<const char*, double*>{"d_safe", &s.d_safe},
+                                     {"v_max", &s.v_max},
+                                     {"d_goal", &s.d_goal},
+                                     {"v_lat_max", &s.v_lat_max},
+                                     {"omega_max", &s.omega_max},
+                                     {"personal_radius", &s.personal_radius},
+                                     {"w_r2r", &s.w_r2r}}) {
+      if (!p.contains(key)) continue;
+      *field = p[key].cast<double>();
+      if (!std::isfinite(*field)) {
+        throw InputError(std::string("observation.profile.") + key + ": not finite");
+      }
+    }
+  }
+
+  const py::dict robots = Group(dict, "robots", true);
+  const std::string rp = "observation.robots.";
+  py::ssize_t n = -1;
+  ReadHistories(robots, rp, n, obs.robots);
+  const Floats position = FloatArray(robots, rp, "position", {-1, 2}, n);
+  const Floats goal = FloatArray(robots, rp, "goal", {-1, 2}, n);
+  for (py::ssize_t j = 0; j < n; ++j) {
+    RobotObservation& r = obs.robots[j];
+    r.id = static_cast<int>(j);
+    r.position = Row(position, j);
+    r.goal = Row(goal, j);
+  }
+  if (robots.contains("velocity")) {
+    const Floats velocity = FloatArray(robots, rp, "velocity", {-1, 2}, n);
+    for (py::ssize_t j = 0; j < n; ++j) obs.robots[j].velocity = Row(velocity, j);
+  }
+  if (robots.contains("local_goal")) {
+    const Floats local = FloatArray(robots, rp, "local_goal", {-1, 2}, n);
+    for (py::ssize_t j = 0; j < n; ++j) obs.robots[j].local_goal = Row(local, j);
+  }
+  if (robots.contains("geometry")) {
+    const Floats geometry = FloatArray(robots, rp, "geometry", {-1, 2}, n);
+    for (py::ssize_t j = 0; j < n; ++j) obs.robots[j].geometry = Row(geometry, j);
+  }
+  if (robots.contains("heading")) {
+    const Floats heading = FloatArray(robots, rp, "heading", {-1}, n);
+    for (py::ssize_t j = 0; j < n; ++j) obs.robots[j].heading = heading.at(j);
+  }
+  if (robots.contains("current_plan")) {
+    // NaN marks "no plan yet", so it is read without the finiteness check.
+    const auto plan = Floats::ensure(robots["current_plan"]);
+    if (!plan || plan.ndim() != 3 || plan.shape(0) != n || plan.shape(1) != kPredSteps ||
+        plan.shape(2) != 2) {
+      throw InputError(rp + "current_plan: expected shape " + ShapeText({n, kPredSteps, 2}));
+    }
+    const auto c = plan.unchecked<3>();
+    for (py::ssize_t j = 0; j < n; ++j) {
+      if (!std::isfinite(c(j, 0, 0))) continue;
+      for (py::ssize_t t = 0; t < kPredSteps; ++t) {
+        obs.robots[j].current_plan.emplace_back(c(j, t, 0), c(j, t, 1));
+      }
+    }
+  }
+
+  const py::dict entities = Group(dict, "entities", false);
+  if (entities.size() > 0) {
+    const std::string ep = "observation.entities.";
+    py::ssize_t m = -1;
+    ReadHistories(entities, ep, m, obs.entities);
+    const Floats geometry = FloatArray(entities, ep, "geometry", {-1, 2}, m);
+    const Floats role = FloatArray(entities, ep, "role", {-1}, m);
+    for (py::ssize_t i = 0; i < m; ++i) {
+      const double code = role.at(i);
+      if (code != 0.0 && code != 1.0 && code != 2.0) {
+        throw InputError(ep + "role[" + std::to_string(i) +
+                         "]: expected 0 (PHA), 1 (HNAA) or 2 (SSAA)");
+      }
+      obs.entities[i].id = static_cast<int>(i);
+      obs.entities[i].role = static_cast<Role>(static_cast<int>(code));
+      obs.entities[i].geometry = Row(geometry, i);
+    }
+  }
+
+  const py::dict obstacles = Group(dict, "obstacles", false);
+  if (obstacles.size() > 0) {
+    const std::string op = "observation.obstacles.";
+    py::ssize_t k = -1;
+    const Floats center = FloatArray(obstacles, op, "center", {-1, 2}, k);
+    const Floats shape = FloatArray(obstacles, op, "shape", {-1}, k);
+    const Floats half = FloatArray(obstacles, op, "half_extents", {-1, 2}, k);
+    const Floats yaw = FloatArray(obstacles, op, "yaw", {-1}, k);
+    const Floats radius = FloatArray(obstacles, op, "radius", {-1}, k);
+    obs.obstacles.resize(static_cast<size_t>(k));
+    for (py::ssize_t i = 0; i < k; ++i) {
+      Obstacle& o = obs.obstacles[i];
+      o.shape = shape.at(i) == 1.0 ? Obstacle::Shape::kCylinder : Obstacle::Shape::kBox;
+      o.center = Row(center, i);
+      o.half_extents = Row(half, i);
+      o.yaw = yaw.at(i);
+      o.radius = radius.at(i);
+    }
+  }
+  return obs;
+}
 
 const char* ObservationDoc() {
   return R"(The observation is a dict (world frame, metres, seconds, radians):
