@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "python/bindings/plan_arrays.h"
 
 namespace sage::python {
 namespace {
@@ -47,14 +48,6 @@ std::pair<Points, py::array_t<bool>> HistoryArrays(const std::vector<Agent>& age
 }
 
 using Floats = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string ShapeText(const std::vector<py::ssize_t>& shape) {
-  std::string text = "(";
-  for (size_t i = 0; i < shape.size(); ++i) {
-    text += (i ? ", " : "") + (shape[i] < 0 ? std::string("n") : std::to_string(shape[i]));
-  }
-  return text + (shape.size() == 1 ? ",)" : ")");
-}
 
 // group[key] as a float array of `shape` (-1: any length, fixed by the first such array in
 // `n`), every value finite.

@@ -5,17 +5,16 @@
 #include "common/input_error.h"
 
 namespace sage::python {
-namespace {
 
 namespace py = pybind11;
 
-std::string ShapeText(const py::array& a) {
+std::string ShapeText(const std::vector<py::ssize_t>& shape) {
   std::string text = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
-  return text + (a.ndim() == 1 ? ",)" : ")");
+  for (size_t i = 0; i < shape.size(); ++i) {
+    text += (i ? ", " : "") + (shape[i] < 0 ? std::string("n") : std::to_string(shape[i]));
+  }
+  return text + (shape.size() == 1 ? ",)" : ")");
 }
-
-}  // namespace
 
 JointSample VelocitiesFromArray(const py::handle& velocities, size_t num_robots,
                                 const std::string& what) {
@@ -28,7 +27,8 @@ JointSample VelocitiesFromArray(const py::handle& velocities, size_t num_robots,
     throw InputError(what + ": " + expected + ", got a " +
                      py::str(velocities.get_type()).cast<std::string>());
   if (any.ndim() != 3 || any.shape(0) != n || any.shape(1) != kPredSteps || any.shape(2) != 2) {
-    throw InputError(what + ": " + expected + ", got " + ShapeText(any));
+    throw InputError(what + ": " + expected + ", got " +
+                     ShapeText({any.shape(), any.shape() + any.ndim()}));
   }
   const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(any);
   if (!v)
