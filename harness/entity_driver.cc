@@ -221,7 +221,9 @@ void EntityDriver::Update(double t, const std::vector<Pose2>& robot_poses,
           RoutePlannerOptions options;
           options.clearance = s.radius + kDetourMargin;
           options.resolution = kDetourResolution;
-          const std::optional<Route> route = PlanRoute(layout_, s.position, waypoint, options);
+          if (!detour_grid_) detour_grid_.emplace(layout_, kDetourResolution);
+          const std::optional<Route> route =
+              PlanRoute(layout_, s.position, waypoint, options, &*detour_grid_);
           if (route && route->points.size() > 2) sim.detour = route->points[1];
         }
       }

@@ -10,6 +10,7 @@
 #include "controllers/pose2.h"
 #include "sage_core/sim/social_force.h"
 #include "world/layout.h"
+#include "world/route.h"
 #include "world/scenario.h"
 
 namespace sage {
@@ -74,7 +75,8 @@ class EntityDriver {
   std::vector<EntitySpec> specs_;
   std::vector<bool> simulated_flag_;
   std::vector<Simulated> simulated_;
-  Layout layout_;  // the static map the detours are planned on
+  Layout layout_;                         // the static map the detours are planned on
+  std::optional<RouteGrid> detour_grid_;  // its clearance grid, built at the first detour
   std::vector<Obstacle> obstacles_;
   SocialForceModel model_;
   std::vector<EntityState> states_;

@@ -1,6 +1,7 @@
 #include "harness/mujoco_scene.h"
 
 #include <cmath>
+#include <limits>
 
 #include "mjcf/scene_names.h"
 
@@ -38,6 +39,7 @@ MujocoScene::MujocoScene(const Scenario& scenario, const std::string& scene_path
     const int body = mj_name2id(model_.get(), mjOBJ_BODY, EntityBodyName(k).c_str());
     entity_z_.push_back(model_->body_pos[3 * body + 2]);
   }
+  entity_heading_.assign(num_entities, std::numeric_limits<double>::quiet_NaN());
 }
 
 void MujocoScene::PlaceEntity(int k, const Eigen::Vector2d& position, double heading) {
@@ -45,6 +47,9 @@ void MujocoScene::PlaceEntity(int k, const Eigen::Vector2d& position, double hea
   pos[0] = position.x();
   pos[1] = position.y();
   pos[2] = entity_z_[k];
+  // Headings change at control ticks only: the quaternion is rewritten when one does.
+  if (heading == entity_heading_[k]) return;
+  entity_heading_[k] = heading;
   mjtNum* quat = data_->mocap_quat + 4 * index_.entity_mocap[k];
   quat[0] = std::cos(0.5 * heading);
   quat[1] = quat[2] = 0.0;

@@ -42,6 +42,7 @@ class MujocoScene {
   MjDataPtr data_;
   SceneIndex index_;
   std::vector<double> entity_z_;
+  std::vector<double> entity_heading_;  // of the quaternion last written; NaN before the first
 };
 
 }  // namespace sage

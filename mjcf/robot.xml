@@ -3,13 +3,15 @@
   `sage_build_scene --robot-model -o mjcf/robot.xml` from the defaults of RobotModelSpec
   (world/scenario.h); every scene embeds this model once per robot, renamed robot<i>.
   Body origin: the wheel axle midpoint, x forward, z up. Both wheel hinges turn about +y,
-  so positive motor speeds (rad/s, velocity servos) drive forward. Tyres use their own
-  friction (contact priority 1); the ball casters are frictionless (condim 1).
+  so positive motor speeds (rad/s, velocity servos) drive forward. It touches the floor
+  with its tyres (their own friction, contact priority 1) and two frictionless ball
+  casters (condim 1), and everything else as its chassis and a box around each tyre
+  (group 3); the pairs that collide are listed in <contact> (collision="predefined").
   Open it with MuJoCo's viewer (simulate mjcf/robot.xml).
 -->
 <mujoco model="sage_robot">
     <compiler angle="radian" inertiafromgeom="true"/>
-    <option timestep="0.002" integrator="Euler" cone="pyramidal" gravity="0 0 -9.81"/>
+    <option timestep="0.002" collision="predefined" integrator="Euler" cone="pyramidal" gravity="0 0 -9.81"/>
     <size njmax="450" nconmax="140"/>
     <visual>
         <global offwidth="1280" offheight="720" fovy="45"/>
@@ -31,11 +33,17 @@
         <default class="robot">
             <geom contype="1" conaffinity="7"/>
         </default>
+        <default class="robot_floor">
+            <geom contype="0" conaffinity="8"/>
+        </default>
         <default class="entity">
             <geom contype="2" conaffinity="0" friction="0.5 0.005 0.0001"/>
         </default>
         <default class="static">
             <geom contype="4" conaffinity="0"/>
+        </default>
+        <default class="floor">
+            <geom contype="8" conaffinity="0"/>
         </default>
         <default class="visual">
             <geom contype="0" conaffinity="0" group="2" mass="0"/>
@@ -47,21 +55,23 @@
     </custom>
     <worldbody>
         <light name="sun" directional="true" castshadow="true" pos="0 0 30" dir="0.25 0.15 -1" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1"/>
-        <geom name="floor" class="static" type="plane" size="5 5 0.5" material="floor_mat" friction="1 0.005 0.0001"/>
+        <geom name="floor" class="floor" type="plane" size="5 5 0.5" material="floor_mat" friction="1 0.005 0.0001"/>
         <body name="robot0" pos="0 0 0.1" quat="1 0 0 0">
             <freejoint name="robot0_root"/>
             <camera name="robot0_chase" mode="trackcom" pos="-1.8 0 3" xyaxes="0 -1 0 3 0 2.6"/>
             <geom name="robot0_chassis" class="robot" type="box" size="0.3 0.18 0.1" pos="0 0 0.05" mass="18" material="chassis_mat" friction="0.3 0.005 0.0001"/>
+            <geom name="robot0_left_tyre_box" class="robot" type="box" size="0.1 0.03 0.1" pos="0 0.22 0" mass="0" group="3" rgba="1 0.5 0 0.3" friction="0.3 0.005 0.0001"/>
+            <geom name="robot0_right_tyre_box" class="robot" type="box" size="0.1 0.03 0.1" pos="0 -0.22 0" mass="0" group="3" rgba="1 0.5 0 0.3" friction="0.3 0.005 0.0001"/>
             <geom name="robot0_marker" class="visual" type="cylinder" size="0.12 0.004" pos="0 0 0.154" rgba="0.1 0.8 0.95 1"/>
-            <geom name="robot0_caster_front" class="robot" type="sphere" size="0.05" pos="0.23 0 -0.05" mass="0.2" condim="1" priority="1" friction="0 0 0" material="caster_mat"/>
-            <geom name="robot0_caster_back" class="robot" type="sphere" size="0.05" pos="-0.23 0 -0.05" mass="0.2" condim="1" priority="1" friction="0 0 0" material="caster_mat"/>
+            <geom name="robot0_caster_front" class="robot_floor" type="sphere" size="0.05" pos="0.23 0 -0.05" mass="0.2" condim="1" priority="1" friction="0 0 0" material="caster_mat"/>
+            <geom name="robot0_caster_back" class="robot_floor" type="sphere" size="0.05" pos="-0.23 0 -0.05" mass="0.2" condim="1" priority="1" friction="0 0 0" material="caster_mat"/>
             <body name="robot0_left_wheel" pos="0 0.22 0">
                 <joint name="robot0_left_wheel_joint" type="hinge" axis="0 1 0" armature="0.03" damping="0"/>
-                <geom name="robot0_left_wheel_geom" class="robot" type="cylinder" size="0.1 0.03" zaxis="0 1 0" mass="0.8" priority="1" condim="3" friction="1 0.005 0.0001" material="tyre_mat"/>
+                <geom name="robot0_left_wheel_geom" class="robot_floor" type="cylinder" size="0.1 0.03" zaxis="0 1 0" mass="0.8" priority="1" condim="3" friction="1 0.005 0.0001" material="tyre_mat"/>
             </body>
             <body name="robot0_right_wheel" pos="0 -0.22 0">
                 <joint name="robot0_right_wheel_joint" type="hinge" axis="0 1 0" armature="0.03" damping="0"/>
-                <geom name="robot0_right_wheel_geom" class="robot" type="cylinder" size="0.1 0.03" zaxis="0 1 0" mass="0.8" priority="1" condim="3" friction="1 0.005 0.0001" material="tyre_mat"/>
+                <geom name="robot0_right_wheel_geom" class="robot_floor" type="cylinder" size="0.1 0.03" zaxis="0 1 0" mass="0.8" priority="1" condim="3" friction="1 0.005 0.0001" material="tyre_mat"/>
             </body>
         </body>
     </worldbody>
@@ -69,4 +79,10 @@
         <velocity name="robot0_left_motor" joint="robot0_left_wheel_joint" kv="20" ctrllimited="true" ctrlrange="-32 32" forcelimited="true" forcerange="-12 12"/>
         <velocity name="robot0_right_motor" joint="robot0_right_wheel_joint" kv="20" ctrllimited="true" ctrlrange="-32 32" forcelimited="true" forcerange="-12 12"/>
     </actuator>
+    <contact>
+        <pair geom1="robot0_left_wheel_geom" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001"/>
+        <pair geom1="robot0_right_wheel_geom" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001"/>
+        <pair geom1="robot0_caster_front" geom2="floor" condim="1" friction="0 0 0 0 0"/>
+        <pair geom1="robot0_caster_back" geom2="floor" condim="1" friction="0 0 0 0 0"/>
+    </contact>
 </mujoco>

@@ -72,10 +72,85 @@ XMLElement* Set(XMLElement* element,
   return element;
 }
 
+// A geom's contact parameters. Scenes collide only predefined pairs, whose parameters MuJoCo
+// takes from the <pair> element, not from its geoms: PairAttributes mixes them as MuJoCo would
+// for the two geoms (the higher priority's own; at equal priority the larger condim and the
+// larger of each friction coefficient), so the pairs behave as the geoms say.
+struct Surface {
+  int condim;
+  std::array<double, 3> friction;  // sliding, torsional, rolling
+  int priority;
+};
+constexpr Surface kChassisSurface = {3, {0.3, 0.005, 0.0001}, 0};
+constexpr Surface kEntitySurface = {3, {0.5, 0.005, 0.0001}, 0};
+constexpr Surface kWallSurface = {3, {1.0, 0.005, 0.0001}, 0};  // MuJoCo's default geom
+constexpr Surface kFloorSurface = {3, {1.0, 0.005, 0.0001}, 0};
+// Frictionless ball casters (condim 1): they carry weight but never resist motion.
+constexpr Surface kCasterSurface = {1, {0.0, 0.0, 0.0}, 1};
+
+Surface TyreSurface(const RobotModelSpec& spec) {
+  return {3, {spec.wheel_friction, 0.005, 0.0001}, 1};
+}
+
 // Role colours are floats: round them so that 0.15f prints as 0.15, not 0.150000006.
 std::string Rgba(const std::array<float, 4>& c) {
   const auto r = [](float v) { return std::round(static_cast<double>(v) * 1e4) / 1e4; };
   return Vec({r(c[0]), r(c[1]), r(c[2]), r(c[3])});
+}
+
+std::string FrictionText(const Surface& s) {
+  return Vec({s.friction[0], s.friction[1], s.friction[2]});
+}
+
+void AddPair(XMLElement* contact, const std::string& geom1, const Surface& a,
+             const std::string& geom2, const Surface& b) {
+  Surface mixed = a;
+  if (b.priority > a.priority) {
+    mixed = b;
+  } else if (b.priority == a.priority) {
+    mixed.condim = std::max(a.condim, b.condim);
+    for (size_t k = 0; k < 3; ++k) mixed.friction[k] = std::max(a.friction[k], b.friction[k]);
+  }
+  const auto& f = mixed.friction;
+  Set(Add(contact, "pair"), {{"geom1", geom1},
+                             {"geom2", geom2},
+                             {"condim", std::to_string(mixed.condim)},
+                             {"friction", Vec({f[0], f[0], f[1], f[2], f[2]})}});
+}
+
+// Every pair that can touch: each robot's tyre contact spheres and casters with the floor, its
+// chassis and tyre boxes with the other robots' and with every entity and every wall.
+void AddContactPairs(XMLElement* root, const RobotModelSpec& spec, int robots, int entities,
+                     int walls) {
+  XMLElement* contact = Add(root, "contact");
+  const auto body_geoms = [](int i) {
+    return std::array<std::string, 3>{RobotChassisGeomName(i),
+                                      RobotTyreBoxGeomName(i, WheelSide::kLeft),
+                                      RobotTyreBoxGeomName(i, WheelSide::kRight)};
+  };
+  for (int i = 0; i < robots; ++i) {
+    for (const WheelSide side : {WheelSide::kLeft, WheelSide::kRight}) {
+      AddPair(contact, RobotWheelGeomName(i, side), TyreSurface(spec), kFloorGeomName,
+              kFloorSurface);
+    }
+    for (const bool front : {true, false}) {
+      AddPair(contact, RobotCasterGeomName(i, front), kCasterSurface, kFloorGeomName,
+              kFloorSurface);
+    }
+    for (const std::string& geom : body_geoms(i)) {
+      for (int other = i + 1; other < robots; ++other) {
+        for (const std::string& other_geom : body_geoms(other)) {
+          AddPair(contact, geom, kChassisSurface, other_geom, kChassisSurface);
+        }
+      }
+      for (int k = 0; k < entities; ++k) {
+        AddPair(contact, geom, kChassisSurface, EntityGeomName(k), kEntitySurface);
+      }
+      for (int n = 0; n < walls; ++n) {
+        AddPair(contact, geom, kChassisSurface, WallGeomName(n), kWallSurface);
+      }
+    }
+  }
 }
 
 std::string PaletteRgba(int robot, double alpha) {
@@ -88,6 +163,7 @@ std::string PaletteRgba(int robot, double alpha) {
 void AddPreamble(XMLElement* root, const SceneBuildOptions& options, double extent, size_t robots) {
   Set(Add(root, "compiler"), {{"angle", "radian"}, {"inertiafromgeom", "true"}});
   Set(Add(root, "option"), {{"timestep", Num(kPhysicsTimestep)},
+                            {"collision", "predefined"},
                             {"integrator", "Euler"},
                             {"cone", "pyramidal"},
                             {"gravity", "0 0 -9.81"}});
@@ -135,19 +211,18 @@ void AddPreamble(XMLElement* root, const SceneBuildOptions& options, double exte
   Set(Add(asset, "material"), {{"name", "caster_mat"}, {"rgba", "0.65 0.65 0.65 1"}});
 
   XMLElement* defaults = Add(root, "default");
-  const std::string robot_bits[] = {std::to_string(kRobotContype),
-                                    std::to_string(kRobotConaffinity)};
-  Set(Add(Set(Add(defaults, "default"), {{"class", "robot"}}), "geom"),
-      {{"contype", robot_bits[0]}, {"conaffinity", robot_bits[1]}});
-  Set(Add(Set(Add(defaults, "default"), {{"class", "entity"}}), "geom"),
-      {{"contype", std::to_string(kEntityContype)},
-       {"conaffinity", std::to_string(kEntityConaffinity)},
-       {"friction", "0.5 0.005 0.0001"}});
-  Set(Add(Set(Add(defaults, "default"), {{"class", "static"}}), "geom"),
-      {{"contype", std::to_string(kStaticContype)},
-       {"conaffinity", std::to_string(kStaticConaffinity)}});
-  Set(Add(Set(Add(defaults, "default"), {{"class", "visual"}}), "geom"),
-      {{"contype", "0"}, {"conaffinity", "0"}, {"group", "2"}, {"mass", "0"}});
+  const auto add_class = [&](const char* name, int contype, int conaffinity) {
+    return Set(
+        Add(Set(Add(defaults, "default"), {{"class", name}}), "geom"),
+        {{"contype", std::to_string(contype)}, {"conaffinity", std::to_string(conaffinity)}});
+  };
+  add_class("robot", kRobotContype, kRobotConaffinity);
+  add_class("robot_floor", kRobotFloorContype, kRobotFloorConaffinity);
+  add_class("entity", kEntityContype, kEntityConaffinity)
+      ->SetAttribute("friction", FrictionText(kEntitySurface).c_str());
+  add_class("static", kStaticContype, kStaticConaffinity);
+  add_class("floor", kFloorContype, 0);
+  Set(add_class("visual", 0, 0), {{"group", "2"}, {"mass", "0"}});
 }
 
 void AddFloorAndLight(XMLElement* worldbody, const Eigen::Vector2d& half_extent) {
@@ -159,16 +234,20 @@ void AddFloorAndLight(XMLElement* worldbody, const Eigen::Vector2d& half_extent)
                                 {"diffuse", "0.55 0.55 0.55"},
                                 {"specular", "0.1 0.1 0.1"}});
   Set(Add(worldbody, "geom"), {{"name", kFloorGeomName},
-                               {"class", "static"},
+                               {"class", "floor"},
                                {"type", "plane"},
                                {"size", Vec({half_extent.x() + 2.0, half_extent.y() + 2.0, 0.5})},
                                {"material", "floor_mat"},
-                               {"friction", "1 0.005 0.0001"}});
+                               {"friction", FrictionText(kFloorSurface)}});
 }
 
 // The robot's kinematic tree: chassis with casters on a freejoint, two wheels on hinges. The
-// wheels and casters have contact priority 1 so that their own friction and condim apply
-// against any surface (MuJoCo otherwise takes the maximum of both geoms).
+// robot collides with robots, entities and walls as its chassis box and a box around each tyre
+// (the outline seen from above that the tyre cylinders have), and touches the floor with its
+// tyres and the two casters: every pair is then solved analytically (a cylinder against a box
+// needs MuJoCo's general convex solver, which the tyres met every step against the arena walls,
+// whose bounding spheres span the arena). Tyres and casters have contact priority 1 so that
+// their own friction and condim apply against the floor.
 void AddRobot(XMLElement* worldbody, XMLElement* actuator, const RobotModelSpec& spec, int i,
               const Eigen::Vector2d& position, double yaw) {
   const RobotModelGeometry g = RobotGeometryOf(spec);
@@ -192,7 +271,20 @@ void AddRobot(XMLElement* worldbody, XMLElement* actuator, const RobotModelSpec&
                           {"pos", Vec({0.0, 0.0, g.chassis_center_z})},
                           {"mass", Num(spec.chassis_mass)},
                           {"material", "chassis_mat"},
-                          {"friction", "0.3 0.005 0.0001"}});
+                          {"friction", FrictionText(kChassisSurface)}});
+  for (const WheelSide side : {WheelSide::kLeft, WheelSide::kRight}) {
+    const double y = (side == WheelSide::kLeft ? 0.5 : -0.5) * spec.track_width;
+    Set(Add(body, "geom"),
+        {{"name", RobotTyreBoxGeomName(i, side)},
+         {"class", "robot"},
+         {"type", "box"},
+         {"size", Vec({spec.wheel_radius, 0.5 * spec.wheel_width, spec.wheel_radius})},
+         {"pos", Vec({0.0, y, 0.0})},
+         {"mass", "0"},
+         {"group", std::to_string(kCollisionOnlyGroup)},
+         {"rgba", "1 0.5 0 0.3"},
+         {"friction", FrictionText(kChassisSurface)}});
+  }
   Set(Add(body, "geom"), {{"name", RobotMarkerGeomName(i)},
                           {"class", "visual"},
                           {"type", "cylinder"},
@@ -200,18 +292,18 @@ void AddRobot(XMLElement* worldbody, XMLElement* actuator, const RobotModelSpec&
                           {"pos", Vec({0.0, 0.0, g.chassis_center_z + h.z() + 0.004})},
                           {"rgba", PaletteRgba(i, 1.0)}});
   for (const bool front : {true, false}) {
-    // Frictionless ball casters (condim 1): they carry weight but never resist motion.
     Set(Add(body, "geom"), {{"name", RobotCasterGeomName(i, front)},
-                            {"class", "robot"},
+                            {"class", "robot_floor"},
                             {"type", "sphere"},
                             {"size", Num(spec.caster_radius)},
                             {"pos", Vec({front ? g.caster_x : -g.caster_x, 0.0, g.caster_z})},
                             {"mass", Num(spec.caster_mass)},
-                            {"condim", "1"},
-                            {"priority", "1"},
-                            {"friction", "0 0 0"},
+                            {"condim", std::to_string(kCasterSurface.condim)},
+                            {"priority", std::to_string(kCasterSurface.priority)},
+                            {"friction", FrictionText(kCasterSurface)},
                             {"material", "caster_mat"}});
   }
+  const Surface tyre = TyreSurface(spec);
   for (const WheelSide side : {WheelSide::kLeft, WheelSide::kRight}) {
     const double y = (side == WheelSide::kLeft ? 0.5 : -0.5) * spec.track_width;
     XMLElement* wheel = Set(Add(body, "body"),
@@ -222,15 +314,16 @@ void AddRobot(XMLElement* worldbody, XMLElement* actuator, const RobotModelSpec&
                               {"axis", "0 1 0"},
                               {"armature", Num(spec.wheel_armature)},
                               {"damping", "0"}});
+    // The tyre touches the floor; the rest of the world meets its box (above).
     Set(Add(wheel, "geom"), {{"name", RobotWheelGeomName(i, side)},
-                             {"class", "robot"},
+                             {"class", "robot_floor"},
                              {"type", "cylinder"},
                              {"size", Vec({spec.wheel_radius, 0.5 * spec.wheel_width})},
                              {"zaxis", "0 1 0"},
                              {"mass", Num(spec.wheel_mass)},
-                             {"priority", "1"},
-                             {"condim", "3"},
-                             {"friction", Vec({spec.wheel_friction, 0.005, 0.0001})},
+                             {"priority", std::to_string(tyre.priority)},
+                             {"condim", std::to_string(tyre.condim)},
+                             {"friction", FrictionText(tyre)},
                              {"material", "tyre_mat"}});
     Set(Add(actuator, "velocity"),
         {{"name", RobotMotorName(i, side)},
@@ -422,6 +515,9 @@ std::string BuildSceneMjcf(const Scenario& scenario, const SceneBuildOptions& op
     AddEntity(worldbody, scenario.entities[k], static_cast<int>(k));
   }
   root->InsertEndChild(actuator);
+  AddContactPairs(root, scenario.robot_model, static_cast<int>(scenario.robots.size()),
+                  static_cast<int>(scenario.entities.size()),
+                  static_cast<int>(layout.obstacles.size()));
   return Print(doc);
 }
 
@@ -439,8 +535,10 @@ std::string BuildRobotMjcf(const RobotModelSpec& spec, const SceneBuildOptions& 
       "  `sage_build_scene --robot-model -o mjcf/robot.xml` from the defaults of RobotModelSpec\n"
       "  (world/scenario.h); every scene embeds this model once per robot, renamed robot<i>.\n"
       "  Body origin: the wheel axle midpoint, x forward, z up. Both wheel hinges turn about +y,\n"
-      "  so positive motor speeds (rad/s, velocity servos) drive forward. Tyres use their own\n"
-      "  friction (contact priority 1); the ball casters are frictionless (condim 1).\n"
+      "  so positive motor speeds (rad/s, velocity servos) drive forward. It touches the floor\n"
+      "  with its tyres (their own friction, contact priority 1) and two frictionless ball\n"
+      "  casters (condim 1), and everything else as its chassis and a box around each tyre\n"
+      "  (group 3); the pairs that collide are listed in <contact> (collision=\"predefined\").\n"
       "  Open it with MuJoCo's viewer (simulate mjcf/robot.xml).\n"));
   XMLElement* root = doc.NewElement("mujoco");
   doc.InsertEndChild(root);
@@ -451,6 +549,7 @@ std::string BuildRobotMjcf(const RobotModelSpec& spec, const SceneBuildOptions& 
   AddFloorAndLight(worldbody, Eigen::Vector2d(3.0, 3.0));
   XMLElement* actuator = Add(root, "actuator");  // after the worldbody that defines its joints
   AddRobot(worldbody, actuator, spec, 0, Eigen::Vector2d::Zero(), 0.0);
+  AddContactPairs(root, spec, 1, 0, 0);
   return Print(doc);
 }
 

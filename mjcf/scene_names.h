@@ -24,6 +24,11 @@ inline std::string RobotWheelGeomName(int i, WheelSide side) {
 inline std::string RobotMotorName(int i, WheelSide side) {
   return RobotBodyName(i) + (side == WheelSide::kLeft ? "_left_motor" : "_right_motor");
 }
+// The box a tyre collides with robots, entities and walls as (its cylinder's bounding box, fixed
+// to the chassis: the same outline seen from above, and box-box contacts are analytic).
+inline std::string RobotTyreBoxGeomName(int i, WheelSide side) {
+  return RobotBodyName(i) + (side == WheelSide::kLeft ? "_left_tyre_box" : "_right_tyre_box");
+}
 inline std::string RobotCasterGeomName(int i, bool front) {
   return RobotBodyName(i) + (front ? "_caster_front" : "_caster_back");
 }
@@ -47,14 +52,23 @@ inline constexpr char kWheelRadiusNumericName[] = "robot_wheel_radius";
 inline constexpr char kTrackWidthNumericName[] = "robot_track_width";
 
 // contype/conaffinity bits. MuJoCo collides two geoms when (contype_a & conaffinity_b) or
-// (contype_b & conaffinity_a) is non-zero, so: robots collide with robots, entities, walls and
-// the floor; entities (kinematic mocap bodies) touch nothing but robots; walls and the floor
-// touch nothing but robots.
-inline constexpr int kRobotContype = 1;
+// (contype_b & conaffinity_a) is non-zero, so: a robot's chassis and tyre boxes collide with
+// other robots', entities and walls; the tyres and the casters touch the floor only; entities
+// (kinematic mocap bodies), walls and the floor touch nothing else. Scenes list exactly these
+// pairs as <contact><pair> and collide only them (option collision="predefined"), which spares
+// MuJoCo's broad phase the entities' pairs; the bits say the same for anyone who switches
+// collision back to "all".
+inline constexpr int kRobotContype = 1;  // chassis and tyre boxes
 inline constexpr int kEntityContype = 2;
-inline constexpr int kStaticContype = 4;  // walls and floor
+inline constexpr int kStaticContype = 4;  // walls
+inline constexpr int kFloorContype = 8;
 inline constexpr int kRobotConaffinity = kRobotContype | kEntityContype | kStaticContype;
+inline constexpr int kRobotFloorContype = 0;  // tyres and casters
+inline constexpr int kRobotFloorConaffinity = kFloorContype;
 inline constexpr int kEntityConaffinity = 0;
 inline constexpr int kStaticConaffinity = 0;
+// Geom group of collision-only geoms (the tyre boxes): hidden by
+// MuJoCo's default visualisation, which shows groups 0-2.
+inline constexpr int kCollisionOnlyGroup = 3;
 
 }  // namespace sage

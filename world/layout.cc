@@ -176,8 +176,11 @@ double SignedDistance(const Obstacle& obstacle, const Eigen::Vector2d& p) {
   if (obstacle.shape == Obstacle::Shape::kCylinder) {
     return (p - obstacle.center).norm() - obstacle.radius;
   }
-  // Box: express p in the box frame, then the usual rectangle distance.
-  const Eigen::Vector2d local = Eigen::Rotation2Dd(-obstacle.yaw) * (p - obstacle.center);
+  // Box: express p in the box frame, then the usual rectangle distance. Most boxes are axis
+  // aligned, where the rotation is the identity (and its sine and cosine the cost of the call).
+  const Eigen::Vector2d local = obstacle.yaw == 0.0
+                                    ? Eigen::Vector2d(p - obstacle.center)
+                                    : Eigen::Rotation2Dd(-obstacle.yaw) * (p - obstacle.center);
   const Eigen::Vector2d excess = local.cwiseAbs() - obstacle.half_extents;
   const double outside = excess.cwiseMax(0.0).norm();
   const double inside = std::min(excess.maxCoeff(), 0.0);

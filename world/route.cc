@@ -22,35 +22,9 @@ bool InSight(const Layout& layout, const Eigen::Vector2d& a, const Eigen::Vector
   return true;
 }
 
-class Grid {
- public:
-  Grid(const Layout& layout, double resolution)
-      : origin_(layout.min_corner), resolution_(resolution) {
-    const Eigen::Vector2d extent = layout.max_corner - layout.min_corner;
-    nx_ = std::max(1, static_cast<int>(std::ceil(extent.x() / resolution)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(extent.y() / resolution)));
-  }
-  int size() const { return nx_ * ny_; }
-  int nx() const { return nx_; }
-  int ny() const { return ny_; }
-  double resolution() const { return resolution_; }
-  Eigen::Vector2d Center(int cell) const {
-    return origin_ + resolution_ * Eigen::Vector2d(cell % nx_ + 0.5, cell / nx_ + 0.5);
-  }
-  int CellOf(const Eigen::Vector2d& p) const {
-    const int ix = std::clamp(static_cast<int>((p.x() - origin_.x()) / resolution_), 0, nx_ - 1);
-    const int iy = std::clamp(static_cast<int>((p.y() - origin_.y()) / resolution_), 0, ny_ - 1);
-    return iy * nx_ + ix;
-  }
-
- private:
-  Eigen::Vector2d origin_;
-  double resolution_;
-  int nx_ = 1, ny_ = 1;
-};
-
 // A* from the start cell to the goal cell over free cells; the cell sequence, empty if none.
-std::vector<int> SearchGrid(const Grid& grid, const std::vector<char>& free, int start, int goal) {
+std::vector<int> SearchGrid(const RouteGrid& grid, const std::vector<char>& free, int start,
+                            int goal) {
   const int n = grid.size();
   std::vector<double> cost(n, std::numeric_limits<double>::infinity());
   std::vector<int> parent(n, -1);
@@ -97,6 +71,25 @@ std::vector<int> SearchGrid(const Grid& grid, const std::vector<char>& free, int
 
 }  // namespace
 
+RouteGrid::RouteGrid(const Layout& layout, double resolution)
+    : origin_(layout.min_corner), resolution_(resolution) {
+  const Eigen::Vector2d extent = layout.max_corner - layout.min_corner;
+  nx_ = std::max(1, static_cast<int>(std::ceil(extent.x() / resolution)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(extent.y() / resolution)));
+  clearance_.resize(static_cast<size_t>(nx_) * ny_);
+  for (int c = 0; c < size(); ++c) clearance_[c] = layout.Clearance(Center(c));
+}
+
+Eigen::Vector2d RouteGrid::Center(int cell) const {
+  return origin_ + resolution_ * Eigen::Vector2d(cell % nx_ + 0.5, cell / nx_ + 0.5);
+}
+
+int RouteGrid::CellOf(const Eigen::Vector2d& p) const {
+  const int ix = std::clamp(static_cast<int>((p.x() - origin_.x()) / resolution_), 0, nx_ - 1);
+  const int iy = std::clamp(static_cast<int>((p.y() - origin_.y()) / resolution_), 0, ny_ - 1);
+  return iy * nx_ + ix;
+}
+
 bool SegmentClear(const Layout& layout, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                   double clearance, double resolution) {
   return InSight(layout, a, b, clearance, resolution);
@@ -110,6 +103,12 @@ double Route::Length() const {
 
 std::optional<Route> PlanRoute(const Layout& layout, const Eigen::Vector2d& start,
                                const Eigen::Vector2d& goal, const RoutePlannerOptions& options) {
+  return PlanRoute(layout, start, goal, options, nullptr);
+}
+
+std::optional<Route> PlanRoute(const Layout& layout, const Eigen::Vector2d& start,
+                               const Eigen::Vector2d& goal, const RoutePlannerOptions& options,
+                               const RouteGrid* cached) {
   if (!start.allFinite() || !goal.allFinite()) return std::nullopt;
   // The ends may sit closer to a wall than the clearance; segments touching them need only
   // keep what the end itself has.
@@ -120,11 +119,13 @@ std::optional<Route> PlanRoute(const Layout& layout, const Eigen::Vector2d& star
   };
   if (sight(start, goal)) return Route{{start, goal}};
 
-  const Grid grid(layout, options.resolution);
-  std::vector<char> free(grid.size());
-  for (int c = 0; c < grid.size(); ++c) {
-    free[c] = layout.Clearance(grid.Center(c)) >= options.clearance;
+  std::optional<RouteGrid> own;
+  if (cached == nullptr || cached->resolution() != options.resolution) {
+    own.emplace(layout, options.resolution);
   }
+  const RouteGrid& grid = own ? *own : *cached;
+  std::vector<char> free(grid.size());
+  for (int c = 0; c < grid.size(); ++c) free[c] = grid.clearance(c) >= options.clearance;
   const int start_cell = grid.CellOf(start), goal_cell = grid.CellOf(goal);
   free[start_cell] = free[goal_cell] = 1;
   const std::vector<int> cells = SearchGrid(grid, free, start_cell, goal_cell);

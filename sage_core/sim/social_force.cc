@@ -211,8 +211,9 @@ Eigen::Vector2d ObstacleNormal(const Obstacle& obstacle, const Eigen::Vector2d& 
     const double n = d.norm();
     return n > 1e-12 ? Eigen::Vector2d(d / n) : Eigen::Vector2d(1.0, 0.0);
   }
-  const double c = std::cos(obstacle.yaw);
-  const double s = std::sin(obstacle.yaw);
+  const bool aligned = obstacle.yaw == 0.0;  // most walls: no sine and cosine to compute
+  const double c = aligned ? 1.0 : std::cos(obstacle.yaw);
+  const double s = aligned ? 0.0 : std::sin(obstacle.yaw);
   const Eigen::Vector2d d = p - obstacle.center;
   // Box frame: x along the yawed axis.
   const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());

@@ -136,7 +136,8 @@ TEST_P(ExampleScenarioTest, BuildsASceneThatMuJoCoLoads) {
   const int ne = static_cast<int>(s.entities.size());
   const int walls = static_cast<int>(MakeLayout(s.layout).obstacles.size());
   EXPECT_EQ(m->nbody, 1 + 3 * nr + ne);
-  EXPECT_EQ(m->ngeom, 1 + walls + 6 * nr + ne);
+  EXPECT_EQ(m->ngeom, 1 + walls + 8 * nr + ne);
+  EXPECT_EQ(m->npair, nr * (4 + 3 * (walls + ne)) + 9 * nr * (nr - 1) / 2);
   EXPECT_EQ(m->nu, 2 * nr);
   EXPECT_EQ(m->nmocap, ne);
   for (int i = 0; i < nr; ++i) {

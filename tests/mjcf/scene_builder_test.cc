@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <string>
@@ -10,6 +12,7 @@
 #include "mjcf/scene_names.h"
 #include "tests/mjcf/mjcf_test_util.h"
 #include "world/layout.h"
+#include "world/roles.h"
 
 namespace sage {
 namespace {
@@ -61,8 +64,12 @@ TEST(SceneBuilderTest, NamesAndCountsFollowTheConvention) {
   const ModelPtr m = LoadMjcf(BuildSceneMjcf(s));
   ASSERT_NE(m, nullptr);
   const int walls = static_cast<int>(MakeLayout(s.layout).obstacles.size());
-  EXPECT_EQ(m->nbody, 1 + 3 * 2 + 3);          // world, (chassis + 2 wheels) per robot, entities
-  EXPECT_EQ(m->ngeom, 1 + walls + 6 * 2 + 3);  // floor, walls, 6 per robot, one per entity
+  EXPECT_EQ(m->nbody, 1 + 3 * 2 + 3);  // world, (chassis + 2 wheels) per robot, entities
+  // floor, walls, 8 per robot (chassis, marker, 2 casters, 2 tyres and their boxes), one per
+  // entity
+  EXPECT_EQ(m->ngeom, 1 + walls + 8 * 2 + 3);
+  // Per robot: 4 floor pairs and its 3 body geoms with each wall and entity; 3 x 3 between them.
+  EXPECT_EQ(m->npair, 2 * (4 + 3 * (walls + 3)) + 9);
   EXPECT_EQ(m->nu, 4);
   EXPECT_EQ(m->njnt, 3 * 2);
   EXPECT_EQ(m->nmocap, 3);
@@ -144,6 +151,16 @@ TEST(SceneBuilderTest, RobotGeometryMassAndMotorsMatchTheSpec) {
     EXPECT_GE(m->body_subtreemass[body], 15.0);
     EXPECT_LE(m->body_subtreemass[body], 25.0);
     EXPECT_NEAR(m->body_subtreemass[body], 20.0, 1e-9);
+    // Each tyre collides with the world as the box around its cylinder, fixed to the chassis.
+    for (const WheelSide side : {WheelSide::kLeft, WheelSide::kRight}) {
+      const int box = Id(m.get(), mjOBJ_GEOM, RobotTyreBoxGeomName(i, side));
+      EXPECT_EQ(m->geom_type[box], mjGEOM_BOX);
+      EXPECT_EQ(m->geom_bodyid[box], body);
+      EXPECT_EQ(m->geom_group[box], kCollisionOnlyGroup);
+      EXPECT_NEAR(m->geom_size[3 * box], spec.wheel_radius, 1e-12);
+      EXPECT_NEAR(2 * m->geom_size[3 * box + 1], spec.wheel_width, 1e-12);
+      EXPECT_NEAR(std::abs(m->geom_pos[3 * box + 1]), 0.5 * spec.track_width, 1e-12);
+    }
     // Casters are frictionless single-direction contacts.
     const int caster = Id(m.get(), mjOBJ_GEOM, RobotCasterGeomName(i, true));
     EXPECT_EQ(m->geom_condim[caster], 1);
@@ -158,38 +175,83 @@ TEST(SceneBuilderTest, RobotGeometryMassAndMotorsMatchTheSpec) {
   EXPECT_DOUBLE_EQ(m->numeric_data[m->numeric_adr[track]], 0.42);
 }
 
-enum class Kind { kRobot, kEntity, kWall, kFloor, kVisual };
+enum class Kind { kRobotBody, kFloorContact, kEntity, kWall, kFloor, kVisual };
 
 Kind KindOf(const std::string& name) {
   if (name == kFloorGeomName) return Kind::kFloor;
   if (name.rfind("wall", 0) == 0) return Kind::kWall;
   if (name.rfind("entity", 0) == 0) return Kind::kEntity;
-  if (name.find("_marker") != std::string::npos) return Kind::kVisual;
-  return Kind::kRobot;
+  if (name.find("_chassis") != std::string::npos || name.find("_tyre_box") != std::string::npos) {
+    return Kind::kRobotBody;
+  }
+  if (name.find("_wheel_geom") != std::string::npos || name.find("_caster") != std::string::npos) {
+    return Kind::kFloorContact;
+  }
+  return Kind::kVisual;  // the marker
 }
 
-TEST(SceneBuilderTest, CollisionBitsAllowExactlyTheRobotPairs) {
+// MuJoCo's mixing of two geoms' contact parameters (what collision="all" would use).
+void Mix(const mjModel& m, int a, int b, int& condim, std::array<double, 3>& friction) {
+  const int pa = m.geom_priority[a], pb = m.geom_priority[b];
+  for (int k = 0; k < 3; ++k) {
+    friction[k] = pa > pb   ? m.geom_friction[3 * a + k]
+                  : pb > pa ? m.geom_friction[3 * b + k]
+                            : std::max(m.geom_friction[3 * a + k], m.geom_friction[3 * b + k]);
+  }
+  condim = pa > pb   ? m.geom_condim[a]
+           : pb > pa ? m.geom_condim[b]
+                     : std::max(m.geom_condim[a], m.geom_condim[b]);
+}
+
+// Scenes collide only their listed pairs (collision="predefined"): the list is exactly what the
+// collision bits allow, and each pair has the condim and friction MuJoCo would mix for its geoms.
+TEST(SceneBuilderTest, PredefinedPairsAreExactlyWhatTheCollisionBitsAllow) {
   const ModelPtr m = LoadMjcf(BuildSceneMjcf(SmallScenario()));
   ASSERT_NE(m, nullptr);
-  std::set<std::pair<Kind, Kind>> colliding;
+  EXPECT_EQ(m->opt.collision, mjCOL_PAIR);
+  std::set<std::pair<int, int>> allowed;
+  std::set<std::pair<Kind, Kind>> kinds;
   for (int a = 0; a < m->ngeom; ++a) {
     for (int b = a + 1; b < m->ngeom; ++b) {
-      const bool collide = (m->geom_contype[a] & m->geom_conaffinity[b]) ||
-                           (m->geom_contype[b] & m->geom_conaffinity[a]);
-      Kind ka = KindOf(mj_id2name(m.get(), mjOBJ_GEOM, a));
-      Kind kb = KindOf(mj_id2name(m.get(), mjOBJ_GEOM, b));
-      if (ka > kb) std::swap(ka, kb);
-      const bool expected = ka == Kind::kRobot && kb != Kind::kVisual;
-      EXPECT_EQ(collide, expected)
-          << mj_id2name(m.get(), mjOBJ_GEOM, a) << " / " << mj_id2name(m.get(), mjOBJ_GEOM, b);
-      if (collide) colliding.insert({ka, kb});
+      // MuJoCo never collides geoms of one body, nor of a body and its parent.
+      const int ba = m->geom_bodyid[a], bb = m->geom_bodyid[b];
+      if (ba == bb || (ba > 0 && m->body_parentid[bb] == ba) ||
+          (bb > 0 && m->body_parentid[ba] == bb)) {
+        continue;
+      }
+      if ((m->geom_contype[a] & m->geom_conaffinity[b]) ||
+          (m->geom_contype[b] & m->geom_conaffinity[a])) {
+        allowed.insert({a, b});
+        const Kind ka = KindOf(mj_id2name(m.get(), mjOBJ_GEOM, a));
+        const Kind kb = KindOf(mj_id2name(m.get(), mjOBJ_GEOM, b));
+        kinds.insert({std::min(ka, kb), std::max(ka, kb)});
+      }
     }
   }
-  const std::set<std::pair<Kind, Kind>> expected = {{Kind::kRobot, Kind::kRobot},
-                                                    {Kind::kRobot, Kind::kEntity},
-                                                    {Kind::kRobot, Kind::kWall},
-                                                    {Kind::kRobot, Kind::kFloor}};
-  EXPECT_EQ(colliding, expected);
+  const std::set<std::pair<Kind, Kind>> expected_kinds = {{Kind::kRobotBody, Kind::kRobotBody},
+                                                          {Kind::kRobotBody, Kind::kEntity},
+                                                          {Kind::kRobotBody, Kind::kWall},
+                                                          {Kind::kFloorContact, Kind::kFloor}};
+  EXPECT_EQ(kinds, expected_kinds);
+  std::set<std::pair<int, int>> pairs;
+  for (int p = 0; p < m->npair; ++p) {
+    const int a = std::min(m->pair_geom1[p], m->pair_geom2[p]);
+    const int b = std::max(m->pair_geom1[p], m->pair_geom2[p]);
+    EXPECT_TRUE(pairs.insert({a, b}).second) << "pair listed twice: " << p;
+    int condim = 0;
+    std::array<double, 3> friction{};
+    Mix(*m, a, b, condim, friction);
+    const std::string what = std::string(mj_id2name(m.get(), mjOBJ_GEOM, a)) + " / " +
+                             mj_id2name(m.get(), mjOBJ_GEOM, b);
+    EXPECT_EQ(m->pair_dim[p], condim) << what;
+    const mjtNum* f = m->pair_friction + 5 * p;
+    EXPECT_DOUBLE_EQ(f[0], friction[0]) << what;
+    EXPECT_DOUBLE_EQ(f[1], friction[0]) << what;
+    EXPECT_DOUBLE_EQ(f[2], friction[1]) << what;
+    EXPECT_DOUBLE_EQ(f[3], friction[2]) << what;
+    EXPECT_DOUBLE_EQ(f[4], friction[2]) << what;
+  }
+  EXPECT_EQ(pairs, allowed);
 }
 
 // Contacts MuJoCo actually generates: a robot placed into an entity touches it, entities
@@ -217,7 +279,8 @@ TEST(SceneBuilderTest, ContactsOnlyInvolveRobots) {
   for (int c = 0; c < d->ncon; ++c) {
     const std::string a = mj_id2name(m.get(), mjOBJ_GEOM, d->contact[c].geom1);
     const std::string b = mj_id2name(m.get(), mjOBJ_GEOM, d->contact[c].geom2);
-    EXPECT_TRUE(KindOf(a) == Kind::kRobot || KindOf(b) == Kind::kRobot) << a << " / " << b;
+    const auto robot = [](Kind k) { return k == Kind::kRobotBody || k == Kind::kFloorContact; };
+    EXPECT_TRUE(robot(KindOf(a)) || robot(KindOf(b))) << a << " / " << b;
     if ((KindOf(a) == Kind::kEntity) != (KindOf(b) == Kind::kEntity)) robot_entity = true;
   }
   EXPECT_TRUE(robot_entity);

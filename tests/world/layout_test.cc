@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -51,6 +54,21 @@ TEST(SignedDistanceTest, RotatedBoxUsesItsOwnFrame) {
   const Obstacle diamond = MakeBox(0.0, 0.0, 1.0, 1.0, M_PI / 4);
   EXPECT_NEAR(SignedDistance(diamond, {std::sqrt(2.0) + 0.5, 0.0}), 0.5, 1e-12);
   EXPECT_NEAR(SignedDistance(diamond, {0.0, 0.0}), -1.0, 1e-12);
+}
+
+// An axis-aligned box skips the rotation into its frame: the distances are those of the rotation
+// by -0 (cosine 1, sine -0) to the last bit.
+TEST(SignedDistanceTest, AxisAlignedBoxesGiveTheRotatedFramesDistancesExactly) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  for (int i = 0; i < 2000; ++i) {
+    const Obstacle box = MakeBox(u(rng), u(rng), 0.1 + std::abs(u(rng)), 0.1 + std::abs(u(rng)));
+    const Eigen::Vector2d p(u(rng), u(rng));
+    const Eigen::Vector2d local = Eigen::Rotation2Dd(-0.0) * (p - box.center);
+    const Eigen::Vector2d excess = local.cwiseAbs() - box.half_extents;
+    const double expected = excess.cwiseMax(0.0).norm() + std::min(excess.maxCoeff(), 0.0);
+    EXPECT_EQ(SignedDistance(box, p), expected) << i;
+  }
 }
 
 TEST(SignedDistanceTest, Cylinder) {

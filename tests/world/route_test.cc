@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "world/scenario_routes.h"
 
 namespace sage {
@@ -69,6 +71,35 @@ TEST(RouteTest, BottleneckAndDoorwayRoutesPassTheGapKeepingTheClearance) {
     const auto again = PlanRoute(layout, start, goal, Options());
     ASSERT_TRUE(again);
     EXPECT_EQ(again->points, route->points);
+  }
+}
+
+// A route planned on a prebuilt grid (the entities' detours) is the route planned without one,
+// point for point; a grid of another resolution is not used.
+TEST(RouteTest, APrebuiltGridGivesTheSameRoutes) {
+  std::mt19937_64 rng(5);
+  for (const LayoutType type : {LayoutType::kBottleneck, LayoutType::kDoorway,
+                                LayoutType::kIntersection, LayoutType::kRoundabout}) {
+    const Layout layout = LayoutOf(type);
+    RoutePlannerOptions options;
+    options.clearance = 0.4;
+    options.resolution = 0.2;
+    const RouteGrid grid(layout, options.resolution);
+    const RouteGrid other(layout, 0.3);
+    std::uniform_real_distribution<double> ux(layout.min_corner.x(), layout.max_corner.x());
+    std::uniform_real_distribution<double> uy(layout.min_corner.y(), layout.max_corner.y());
+    int detours = 0;
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector2d a(ux(rng), uy(rng)), b(ux(rng), uy(rng));
+      const std::optional<Route> plain = PlanRoute(layout, a, b, options);
+      for (const RouteGrid* g : {&grid, &other}) {
+        const std::optional<Route> cached = PlanRoute(layout, a, b, options, g);
+        ASSERT_EQ(plain.has_value(), cached.has_value()) << LayoutName(type) << " " << i;
+        if (plain) EXPECT_EQ(plain->points, cached->points) << LayoutName(type) << " " << i;
+      }
+      detours += plain && plain->points.size() > 2 ? 1 : 0;
+    }
+    EXPECT_GT(detours, 0) << LayoutName(type) << ": no pair needed the grid";
   }
 }
 
