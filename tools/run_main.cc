@@ -113,12 +113,18 @@ int main(int argc, char** argv) {
   app.add_option("--selection", sage_options.selection,
                  "SAGE: which sample is executed (lowest_energy: the paper's; consistent: "
                  "energy plus the deviation from the plan being executed; progress: energy plus "
-                 "the change in distance to the local goal)")
-      ->check(CLI::IsMember({"lowest_energy", "consistent", "progress"}))
+                 "the change in distance to the local goal; safe: the lowest energy among the "
+                 "samples that keep --safety-margin from the entities' present courses)")
+      ->check(CLI::IsMember({"lowest_energy", "consistent", "progress", "safe"}))
       ->capture_default_str();
   app.add_option("--consistency-weight", sage_options.consistency_weight,
                  "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")
       ->check(sage::NonNegativeFinite())
+      ->capture_default_str();
+  app.add_option("--safety-margin", sage_options.safety_margin,
+                 "SAGE: clearance (m) between circumscribed circles a sample must keep from the "
+                 "entities' constant-velocity courses and the team over 2 s under --selection safe")
+      ->check(CLI::Range(-10.0, 10.0))
       ->capture_default_str();
   app.add_option("--progress-weight", sage_options.progress_weight,
                  "SAGE: weight of the change in goal distance (1/m) under --selection progress")

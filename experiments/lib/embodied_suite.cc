@@ -231,6 +231,7 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     }
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
+    s.Double("safety_margin", c.safety_margin, -10.0, 10.0);
     s.String("precision", c.precision);
     if (const std::string problem = GemmPrecisionProblem(c.precision); !problem.empty()) {
       s.Fail("precision", problem);
@@ -306,6 +307,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.selection = config.selection;
             cell.consistency_weight = config.consistency_weight;
             cell.progress_weight = config.progress_weight;
+            cell.safety_margin = config.safety_margin;
             cell.precision = config.precision;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
@@ -342,6 +344,7 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
       j["selection"] = cell.selection;
       j["consistency_weight"] = cell.consistency_weight;
       if (cell.selection == "progress") j["progress_weight"] = cell.progress_weight;
+      if (cell.selection == "safe") j["safety_margin"] = cell.safety_margin;
     }
     if (cell.precision != "float32") j["precision"] = cell.precision;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
@@ -380,6 +383,7 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       }
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
+      f.Double("safety_margin", cell.safety_margin, -10.0, 10.0);
       f.String("precision", cell.precision);
       if (const std::string problem = GemmPrecisionProblem(cell.precision); !problem.empty()) {
         f.Fail("precision", problem);
@@ -458,6 +462,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.selection = c.selection;
     options.sage.consistency_weight = c.consistency_weight;
     options.sage.progress_weight = c.progress_weight;
+    options.sage.safety_margin = c.safety_margin;
     options.sage.precision = ParseGemmPrecision(c.precision, "cell " + cell.key);
   }
   Scenario scenario;

@@ -59,6 +59,7 @@ struct EmbodiedSuiteConfig {
   std::string selection = "lowest_energy";  // SagePlannerConfig::selection
   double consistency_weight = 1.0;
   double progress_weight = 1.0;
+  double safety_margin = 0.1;         // SagePlannerConfig::safety_margin, under "safe"
   std::string precision = "float32";  // SagePlannerConfig::precision: "float32" or "bf16"
   double deadline = kStepDt;          // wall seconds before a plan counts as a miss
 };
@@ -98,6 +99,7 @@ struct EmbodiedCell {
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
   double progress_weight = 1.0;       // written only under "progress", for the same reason
+  double safety_margin = 0.1;         // written only under "safe", for the same reason
   std::string precision = "float32";  // written only when "bf16", for the same reason
   std::string checkpoint_sha256;
 };

@@ -3,12 +3,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 
 #include "common/json_reader.h"
 #include "sage_core/model/checkpoint.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/sampler.h"
 #include "sage_core/model/scene_batch.h"
+#include "world/roles.h"
 
 namespace sage {
 namespace {
@@ -38,6 +41,10 @@ void ValidateSelection(const SagePlannerConfig& config) {
   if (!std::isfinite(config.progress_weight) || config.progress_weight < 0.0 ||
       config.progress_weight > 1e6) {
     throw ModelError("SAGE planner: progress_weight: must be in [0, 1e6]");
+  }
+  if (!std::isfinite(config.safety_margin) || config.safety_margin < -10.0 ||
+      config.safety_margin > 10.0) {
+    throw ModelError("SAGE planner: safety_margin: must be in [-10, 10] m");
   }
 }
 
@@ -73,6 +80,42 @@ double PlanProgress(const Observation& observation, const JointSample& sample) {
     }
   }
   return sum / kPredSteps;
+}
+
+// The clearance of SagePlannerConfig::selection "safe" (m): the smallest gap over the first
+// kSafetySteps steps of `sample` between a robot's circumscribed circle and an entity's (the
+// entity at its last observed velocity) or another robot's (as sampled).
+double PlanClearance(const Observation& observation, const JointSample& sample) {
+  const RoleTraits& robot_traits = TraitsOf(Role::kRobot);
+  const double robot_radius = CircumscribedRadius(robot_traits.length, robot_traits.width);
+  const size_t robots = std::min(observation.robots.size(), sample.size());
+  std::vector<Eigen::Vector2d> entity_velocity, entity_position;
+  std::vector<double> entity_radius;
+  for (const EntityObservation& e : observation.entities) {
+    if (!e.valid[kObsSteps - 1]) continue;
+    entity_position.push_back(e.position());
+    entity_velocity.push_back(
+        e.valid[kObsSteps - 2]
+            ? Eigen::Vector2d((e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt)
+            : Eigen::Vector2d::Zero());
+    entity_radius.push_back(CircumscribedRadius(e.geometry.x(), e.geometry.y()));
+  }
+  std::vector<Eigen::Vector2d> p(robots);
+  for (size_t j = 0; j < robots; ++j) p[j] = observation.robots[j].position;
+  double least = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < kSafetySteps && t < kPredSteps; ++t) {
+    for (size_t j = 0; j < robots; ++j) p[j] += kStepDt * sample[j][t];
+    for (size_t j = 0; j < robots; ++j) {
+      for (size_t k = 0; k < entity_position.size(); ++k) {
+        const Eigen::Vector2d q = entity_position[k] + (t + 1) * kStepDt * entity_velocity[k];
+        least = std::min(least, (p[j] - q).norm() - robot_radius - entity_radius[k]);
+      }
+      for (size_t i = j + 1; i < robots; ++i) {
+        least = std::min(least, (p[j] - p[i]).norm() - 2.0 * robot_radius);
+      }
+    }
+  }
+  return least;
 }
 
 void ReadWeights(JsonFields& f, EnergyWeights& w) {
@@ -115,8 +158,10 @@ JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
 }  // namespace
 
 std::string SelectionRuleProblem(const std::string& rule) {
-  if (rule == "lowest_energy" || rule == "consistent" || rule == "progress") return "";
-  return "unknown rule '" + rule + "' (known: lowest_energy, consistent, progress)";
+  if (rule == "lowest_energy" || rule == "consistent" || rule == "progress" || rule == "safe") {
+    return "";
+  }
+  return "unknown rule '" + rule + "' (known: lowest_energy, consistent, progress, safe)";
 }
 
 nlohmann::json ToJson(const SagePlannerConfig& c) {
@@ -153,6 +198,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
                       {"consistency_weight", c.consistency_weight},
                       {"progress_weight", c.progress_weight}};
   // Written only when not the default, so that records of float32 runs keep their keys.
+  if (c.selection == "safe") j["safety_margin"] = c.safety_margin;
   if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
   if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
   return j;
@@ -186,6 +232,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.String("selection", c.selection);
   f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
   f.Double("progress_weight", c.progress_weight, 0.0, 1e6);
+  f.Double("safety_margin", c.safety_margin, -10.0, 10.0);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
   }
@@ -300,13 +347,39 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
     score[s] += weight * term[s];
   }
   int best = 0;
-  for (int s = 1; s < static_cast<int>(S); ++s) {
-    if (score[s] < score[best]) best = s;
+  const bool safe = config_.selection == "safe";
+  int safe_count = 0;
+  if (safe) {
+    std::vector<double> clearance(S);
+    for (int64_t s = 0; s < S; ++s) {
+      clearance[s] = PlanClearance(observation, plan.robot_samples[s]);
+      safe_count += clearance[s] >= config_.safety_margin ? 1 : 0;
+    }
+    for (int s = 1; s < static_cast<int>(S); ++s) {
+      const bool better =
+          safe_count > 0 ? clearance[s] >= config_.safety_margin &&
+                               (clearance[best] < config_.safety_margin || score[s] < score[best])
+                         : clearance[s] > clearance[best];
+      if (better) best = s;
+    }
+  } else {
+    for (int s = 1; s < static_cast<int>(S); ++s) {
+      if (score[s] < score[best]) best = s;
+    }
   }
   plan.chosen_sample = best;
   plan.chosen = plan.robot_samples[best];
   char text[200];
-  if (consistent || progress) {
+  if (safe) {
+    std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d safe of %d %s samples",
+                  plan.sample_energy[best], safe_count, static_cast<int>(S),
+                  config_.guided ? "guided" : "unguided");
+    if (safe_count == 0) {
+      std::snprintf(text, sizeof(text), "largest clearance (none of %d %s samples safe), J=%.4g",
+                    static_cast<int>(S), config_.guided ? "guided" : "unguided",
+                    plan.sample_energy[best]);
+    }
+  } else if (consistent || progress) {
     std::snprintf(text, sizeof(text), "lowest J + %.3g %s = %.4g + %.4g of %d %s samples", weight,
                   consistent ? "C" : "P", plan.sample_energy[best], term[best], static_cast<int>(S),
                   config_.guided ? "guided" : "unguided");

@@ -44,15 +44,26 @@ struct SagePlannerConfig {
   // horizon of |p_j^t - g_j| - |p_j^0 - g_j| (m), g_j the robot's local goal (its final goal
   // without a route): near a goal, where J_goal is small for every sample, it prefers the samples
   // that close the distance over those that circle it.
+  // "safe": argmin J over the samples that keep safety_margin (m) between the robots' and the
+  // entities' circumscribed circles for the first kSafetySteps steps, the entities walking on at
+  // their last observed velocity (and between the team's robots, as sampled); the sample with
+  // the largest such clearance when none does. The model's own entity forecasts are what the
+  // guidance weighs; this check asks only what physics would, so a sample the energy ranks first
+  // but that drives into a walker on her present course is not executed.
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
   double progress_weight = 1.0;
+  double safety_margin = 0.1;
   // The denoiser's projections: "float32" (the default) or "bf16" (bf16 inputs, float32 sums:
   // 2-3x faster GEMMs on CPUs with AMX or AVX-512 BF16; float32 where the CPU lacks them).
   GemmPrecision precision = GemmPrecision::kFloat32;
   // The reverse update (sampler.h): "spec" (SPEC section 5, the default) or "ddim".
   ReverseUpdate sampler = ReverseUpdate::kSpec;
 };
+
+// The look-ahead of SagePlannerConfig::selection "safe": 5 steps, 2 s, the stretch of a plan that
+// is executed or replanned before an entity's course can change much.
+inline constexpr int kSafetySteps = 5;
 
 // Empty for a known SagePlannerConfig::selection rule, else "unknown rule '<rule>' (known: ...)"
 // for the reader of whichever file or option named it.

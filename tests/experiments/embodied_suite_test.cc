@@ -151,7 +151,7 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
           "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
             "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
-            "progress)");
+            "progress, safe)");
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"consistency_weight": -1}})")
                 .rfind("suite.json: sage.consistency_weight: ", 0),
             0u);
@@ -170,6 +170,15 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
   const EmbodiedCell typed = EmbodiedCellFromJson(kept[0].config, "cell");
   EXPECT_EQ(typed.selection, "consistent");
   EXPECT_DOUBLE_EQ(typed.consistency_weight, 2.0);
+  EXPECT_FALSE(kept[0].config.contains("safety_margin"));  // only the safe rule's
+  const std::vector<TableCell> safe = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"selection": "safe", "safety_margin": 0.2}})",
+                               "suite.json"),
+      "abc");
+  EXPECT_DOUBLE_EQ(EmbodiedCellFromJson(safe[0].config, "cell").safety_margin, 0.2);
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"safety_margin": 20}})")
+                .rfind("suite.json: sage.safety_margin: ", 0),
+            0u);
 }
 
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {

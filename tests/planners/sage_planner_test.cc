@@ -6,11 +6,13 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "sage_core/guidance/energy_context.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
 #include "tests/model/model_test_util.h"
+#include "world/roles.h"
 
 namespace sage {
 namespace {
@@ -165,7 +167,7 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
   } catch (const std::exception& e) {
     EXPECT_EQ(std::string(e.what()),
               "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
-              "progress)");
+              "progress, safe)");
   }
   EXPECT_THROW(SagePlannerConfigFromJson({{"consistency_weight", -1.0}}, "p"), std::exception);
   config.consistency_weight = std::nan("");
@@ -217,6 +219,67 @@ TEST(SagePlannerTest, ProgressSelectionPrefersTheSamplesThatCloseOnTheGoal) {
   const SagePlannerConfig read = SagePlannerConfigFromJson(ToJson(round_trip), "x");
   EXPECT_EQ(read.selection, "progress");
   EXPECT_EQ(read.progress_weight, 0.25);
+}
+
+TEST(SagePlannerTest, SafeSelectionTakesTheLowestEnergyAmongTheSamplesThatKeepClear) {
+  const Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
+  const double robot_radius =
+      CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
+  // Hand-computed clearance of every sample over its first 5 steps (2 s): to each entity walking
+  // on at its last observed velocity, and between the two robots.
+  auto clearance = [&](const JointSample& sample) {
+    double least = 1e300;
+    const auto p0 = IntegratePositions(o.robots[0].position, sample[0]);
+    const auto p1 = IntegratePositions(o.robots[1].position, sample[1]);
+    for (int t = 0; t < kSafetySteps; ++t) {
+      least = std::min(least, (p0[t] - p1[t]).norm() - 2 * robot_radius);
+      for (const EntityObservation& e : o.entities) {
+        const Eigen::Vector2d v = (e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt;
+        const Eigen::Vector2d q = e.position() + (t + 1) * kStepDt * v;
+        const double r = robot_radius + CircumscribedRadius(e.geometry.x(), e.geometry.y());
+        least = std::min({least, (p0[t] - q).norm() - r, (p1[t] - q).norm() - r});
+      }
+    }
+    return least;
+  };
+  SagePlannerConfig config;
+  const PlanSet paper = SmallPlanner(config).Plan(o, 9);
+  std::vector<double> gaps;
+  for (const JointSample& sample : paper.robot_samples) gaps.push_back(clearance(sample));
+  std::vector<double> sorted = gaps;
+  std::sort(sorted.begin(), sorted.end());
+  config.selection = "safe";
+  // A margin that half the samples keep: the chosen one is the lowest-energy among them.
+  config.safety_margin = sorted[sorted.size() / 2];
+  const PlanSet safe = SmallPlanner(config).Plan(o, 9);
+  int best = -1;
+  for (int s = 0; s < static_cast<int>(safe.robot_samples.size()); ++s) {
+    EXPECT_EQ(safe.sample_energy[s], paper.sample_energy[s]);  // the same samples
+    if (gaps[s] >= config.safety_margin &&
+        (best < 0 || safe.sample_energy[s] < safe.sample_energy[best])) {
+      best = s;
+    }
+  }
+  EXPECT_EQ(safe.chosen_sample, best);
+  EXPECT_NE(safe.choice.find("safe of"), std::string::npos) << safe.choice;
+  // A margin no sample keeps: the one with the largest clearance.
+  config.safety_margin = sorted.back() + 1.0;
+  const PlanSet none = SmallPlanner(config).Plan(o, 9);
+  EXPECT_EQ(none.chosen_sample, std::max_element(gaps.begin(), gaps.end()) - gaps.begin());
+  EXPECT_NE(none.choice.find("none of"), std::string::npos) << none.choice;
+  // A margin every sample keeps: the paper's rule.
+  config.safety_margin = sorted.front() - 1.0;
+  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
+
+  EXPECT_THROW(SagePlannerConfigFromJson({{"safety_margin", 11.0}}, "p"), std::exception);
+  config.safety_margin = std::nan("");
+  EXPECT_THROW(SmallPlanner(config), ModelError);
+  SagePlannerConfig round_trip;
+  round_trip.selection = "safe";
+  round_trip.safety_margin = 0.25;
+  const SagePlannerConfig read = SagePlannerConfigFromJson(ToJson(round_trip), "x");
+  EXPECT_EQ(read.selection, "safe");
+  EXPECT_EQ(read.safety_margin, 0.25);
 }
 
 // One robot at rest at (0, 0) heading for (4, 0) along a wall whose face is 0.5 m to its left
