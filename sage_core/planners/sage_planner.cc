@@ -82,10 +82,11 @@ double PlanProgress(const Observation& observation, const JointSample& sample) {
   return sum / kPredSteps;
 }
 
-// The clearance of SagePlannerConfig::selection "safe" (m): the smallest gap over the first
-// kSafetySteps steps of `sample` between a robot's circumscribed circle and an entity's (the
-// entity at its last observed velocity) or another robot's (as sampled).
-double PlanClearance(const Observation& observation, const JointSample& sample) {
+// The slack of SagePlannerConfig::selection "safe" (m; >= 0: safe): over the first kSafetySteps
+// steps of `sample`, the smallest of the gaps between a robot's circumscribed circle and an
+// entity's (the entity at its last observed velocity) or another robot's (as sampled) less
+// `margin`, and between the robot's circle and the static obstacles.
+double PlanSlack(const Observation& observation, const JointSample& sample, double margin) {
   const RoleTraits& robot_traits = TraitsOf(Role::kRobot);
   const double robot_radius = CircumscribedRadius(robot_traits.length, robot_traits.width);
   const size_t robots = std::min(observation.robots.size(), sample.size());
@@ -108,11 +109,12 @@ double PlanClearance(const Observation& observation, const JointSample& sample) 
     for (size_t j = 0; j < robots; ++j) {
       for (size_t k = 0; k < entity_position.size(); ++k) {
         const Eigen::Vector2d q = entity_position[k] + (t + 1) * kStepDt * entity_velocity[k];
-        least = std::min(least, (p[j] - q).norm() - robot_radius - entity_radius[k]);
+        least = std::min(least, (p[j] - q).norm() - robot_radius - entity_radius[k] - margin);
       }
       for (size_t i = j + 1; i < robots; ++i) {
-        least = std::min(least, (p[j] - p[i]).norm() - 2.0 * robot_radius);
+        least = std::min(least, (p[j] - p[i]).norm() - 2.0 * robot_radius - margin);
       }
+      least = std::min(least, Clearance(observation.obstacles, p[j]) - robot_radius);
     }
   }
   return least;
@@ -350,16 +352,15 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   const bool safe = config_.selection == "safe";
   int safe_count = 0;
   if (safe) {
-    std::vector<double> clearance(S);
+    std::vector<double> slack(S);
     for (int64_t s = 0; s < S; ++s) {
-      clearance[s] = PlanClearance(observation, plan.robot_samples[s]);
-      safe_count += clearance[s] >= config_.safety_margin ? 1 : 0;
+      slack[s] = PlanSlack(observation, plan.robot_samples[s], config_.safety_margin);
+      safe_count += slack[s] >= 0.0 ? 1 : 0;
     }
     for (int s = 1; s < static_cast<int>(S); ++s) {
-      const bool better =
-          safe_count > 0 ? clearance[s] >= config_.safety_margin &&
-                               (clearance[best] < config_.safety_margin || score[s] < score[best])
-                         : clearance[s] > clearance[best];
+      const bool better = safe_count > 0
+                              ? slack[s] >= 0.0 && (slack[best] < 0.0 || score[s] < score[best])
+                              : slack[s] > slack[best];
       if (better) best = s;
     }
   } else {

@@ -46,10 +46,11 @@ struct SagePlannerConfig {
   // that close the distance over those that circle it.
   // "safe": argmin J over the samples that keep safety_margin (m) between the robots' and the
   // entities' circumscribed circles for the first kSafetySteps steps, the entities walking on at
-  // their last observed velocity (and between the team's robots, as sampled); the sample with
-  // the largest such clearance when none does. The model's own entity forecasts are what the
-  // guidance weighs; this check asks only what physics would, so a sample the energy ranks first
-  // but that drives into a walker on her present course is not executed.
+  // their last observed velocity (and between the team's robots, as sampled), with the robots'
+  // circles clear of the static obstacles; the sample that comes nearest to that when none does.
+  // The model's own entity forecasts are what the guidance weighs; this check asks only what
+  // physics would, so a sample the energy ranks first but that drives into a walker on her present
+  // course is not executed.
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
   double progress_weight = 1.0;

@@ -222,54 +222,74 @@ TEST(SagePlannerTest, ProgressSelectionPrefersTheSamplesThatCloseOnTheGoal) {
 }
 
 TEST(SagePlannerTest, SafeSelectionTakesTheLowestEnergyAmongTheSamplesThatKeepClear) {
-  const Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
+  Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
+  Obstacle wall;  // a wall beside the first robot, so that some samples meet it
+  wall.center = o.robots[0].position + Eigen::Vector2d(0.0, 1.2);
+  wall.half_extents = Eigen::Vector2d(3.0, 0.2);
+  o.obstacles = {wall};
   const double robot_radius =
       CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
-  // Hand-computed clearance of every sample over its first 5 steps (2 s): to each entity walking
-  // on at its last observed velocity, and between the two robots.
-  auto clearance = [&](const JointSample& sample) {
-    double least = 1e300;
+  // Hand-computed gaps of every sample over its first 5 steps (2 s): to each entity walking on at
+  // its last observed velocity and between the two robots (people), and to the wall.
+  struct Gaps {
+    double people = 1e300, wall = 1e300;
+    double Slack(double margin) const { return std::min(people - margin, wall); }
+  };
+  auto gaps_of = [&](const JointSample& sample) {
+    Gaps g;
     const auto p0 = IntegratePositions(o.robots[0].position, sample[0]);
     const auto p1 = IntegratePositions(o.robots[1].position, sample[1]);
     for (int t = 0; t < kSafetySteps; ++t) {
-      least = std::min(least, (p0[t] - p1[t]).norm() - 2 * robot_radius);
+      g.people = std::min(g.people, (p0[t] - p1[t]).norm() - 2 * robot_radius);
       for (const EntityObservation& e : o.entities) {
         const Eigen::Vector2d v = (e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt;
         const Eigen::Vector2d q = e.position() + (t + 1) * kStepDt * v;
         const double r = robot_radius + CircumscribedRadius(e.geometry.x(), e.geometry.y());
-        least = std::min({least, (p0[t] - q).norm() - r, (p1[t] - q).norm() - r});
+        g.people = std::min({g.people, (p0[t] - q).norm() - r, (p1[t] - q).norm() - r});
       }
+      g.wall = std::min({g.wall, SignedDistance(wall, p0[t]) - robot_radius,
+                         SignedDistance(wall, p1[t]) - robot_radius});
     }
-    return least;
+    return g;
   };
   SagePlannerConfig config;
   const PlanSet paper = SmallPlanner(config).Plan(o, 9);
-  std::vector<double> gaps;
-  for (const JointSample& sample : paper.robot_samples) gaps.push_back(clearance(sample));
-  std::vector<double> sorted = gaps;
-  std::sort(sorted.begin(), sorted.end());
-  config.selection = "safe";
-  // A margin that half the samples keep: the chosen one is the lowest-energy among them.
-  config.safety_margin = sorted[sorted.size() / 2];
-  const PlanSet safe = SmallPlanner(config).Plan(o, 9);
-  int best = -1;
-  for (int s = 0; s < static_cast<int>(safe.robot_samples.size()); ++s) {
-    EXPECT_EQ(safe.sample_energy[s], paper.sample_energy[s]);  // the same samples
-    if (gaps[s] >= config.safety_margin &&
-        (best < 0 || safe.sample_energy[s] < safe.sample_energy[best])) {
-      best = s;
-    }
+  std::vector<Gaps> gaps;
+  std::vector<double> people;
+  for (const JointSample& sample : paper.robot_samples) {
+    gaps.push_back(gaps_of(sample));
+    people.push_back(gaps.back().people);
   }
-  EXPECT_EQ(safe.chosen_sample, best);
-  EXPECT_NE(safe.choice.find("safe of"), std::string::npos) << safe.choice;
-  // A margin no sample keeps: the one with the largest clearance.
-  config.safety_margin = sorted.back() + 1.0;
-  const PlanSet none = SmallPlanner(config).Plan(o, 9);
-  EXPECT_EQ(none.chosen_sample, std::max_element(gaps.begin(), gaps.end()) - gaps.begin());
-  EXPECT_NE(none.choice.find("none of"), std::string::npos) << none.choice;
-  // A margin every sample keeps: the paper's rule.
-  config.safety_margin = sorted.front() - 1.0;
-  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
+  std::sort(people.begin(), people.end());
+  config.selection = "safe";
+  const auto expected = [&](double margin) {
+    int best = -1;
+    for (int s = 0; s < static_cast<int>(gaps.size()); ++s) {
+      if (gaps[s].Slack(margin) >= 0.0 &&
+          (best < 0 || paper.sample_energy[s] < paper.sample_energy[best])) {
+        best = s;
+      }
+    }
+    if (best >= 0) return best;
+    best = 0;
+    for (int s = 1; s < static_cast<int>(gaps.size()); ++s) {
+      if (gaps[s].Slack(margin) > gaps[best].Slack(margin)) best = s;
+    }
+    return best;
+  };
+  // A margin that half the samples keep from people, and one none keeps.
+  for (const double margin : {people[people.size() / 2], people.back() + 1.0}) {
+    config.safety_margin = margin;
+    const PlanSet safe = SmallPlanner(config).Plan(o, 9);
+    for (size_t s = 0; s < safe.sample_energy.size(); ++s) {
+      EXPECT_EQ(safe.sample_energy[s], paper.sample_energy[s]);  // the same samples
+    }
+    EXPECT_EQ(safe.chosen_sample, expected(margin)) << margin;
+    EXPECT_NE(safe.choice.find("safe"), std::string::npos) << safe.choice;
+  }
+  int walled = 0;
+  for (const Gaps& g : gaps) walled += g.wall < 0.0 ? 1 : 0;
+  EXPECT_GT(walled, 0) << "no sample met the wall: the test does not test it";
 
   EXPECT_THROW(SagePlannerConfigFromJson({{"safety_margin", 11.0}}, "p"), std::exception);
   config.safety_margin = std::nan("");
