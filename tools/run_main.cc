@@ -114,8 +114,9 @@ int main(int argc, char** argv) {
                  "SAGE: which sample is executed (lowest_energy: the paper's; consistent: "
                  "energy plus the deviation from the plan being executed; progress: energy plus "
                  "the change in distance to the local goal; safe: the lowest energy among the "
-                 "samples that keep --safety-margin from the entities' present courses)")
-      ->check(CLI::IsMember({"lowest_energy", "consistent", "progress", "safe"}))
+                 "samples that keep --safety-margin from the entities' present courses; "
+                 "safe_progress: progress among those)")
+      ->check(CLI::IsMember({"lowest_energy", "consistent", "progress", "safe", "safe_progress"}))
       ->capture_default_str();
   app.add_option("--consistency-weight", sage_options.consistency_weight,
                  "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")

@@ -160,10 +160,12 @@ JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
 }  // namespace
 
 std::string SelectionRuleProblem(const std::string& rule) {
-  if (rule == "lowest_energy" || rule == "consistent" || rule == "progress" || rule == "safe") {
+  if (rule == "lowest_energy" || rule == "consistent" || rule == "progress" || rule == "safe" ||
+      rule == "safe_progress") {
     return "";
   }
-  return "unknown rule '" + rule + "' (known: lowest_energy, consistent, progress, safe)";
+  return "unknown rule '" + rule +
+         "' (known: lowest_energy, consistent, progress, safe, safe_progress)";
 }
 
 nlohmann::json ToJson(const SagePlannerConfig& c) {
@@ -200,7 +202,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
                       {"consistency_weight", c.consistency_weight},
                       {"progress_weight", c.progress_weight}};
   // Written only when not the default, so that records of float32 runs keep their keys.
-  if (c.selection == "safe") j["safety_margin"] = c.safety_margin;
+  if (c.selection == "safe" || c.selection == "safe_progress") j["safety_margin"] = c.safety_margin;
   if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
   if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
   return j;
@@ -338,7 +340,8 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
         {term_a[s][0], term_a[s][1], term_a[s][2], term_a[s][3], term_a[s][4]});
   }
   const bool consistent = config_.selection == "consistent";
-  const bool progress = config_.selection == "progress";
+  const bool safe = config_.selection == "safe" || config_.selection == "safe_progress";
+  const bool progress = config_.selection == "progress" || config_.selection == "safe_progress";
   std::vector<double> score = plan.sample_energy;
   // The rule's own term, C or P, added to J with its weight.
   std::vector<double> term(S, 0.0);
@@ -349,7 +352,6 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
     score[s] += weight * term[s];
   }
   int best = 0;
-  const bool safe = config_.selection == "safe";
   int safe_count = 0;
   if (safe) {
     std::vector<double> slack(S);
@@ -372,9 +374,9 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   plan.chosen = plan.robot_samples[best];
   char text[200];
   if (safe) {
-    std::snprintf(text, sizeof(text), "lowest energy J=%.4g of %d safe of %d %s samples",
-                  plan.sample_energy[best], safe_count, static_cast<int>(S),
-                  config_.guided ? "guided" : "unguided");
+    std::snprintf(text, sizeof(text), "lowest J + %.3g P = %.4g + %.4g of %d safe of %d %s samples",
+                  progress ? weight : 0.0, plan.sample_energy[best], term[best], safe_count,
+                  static_cast<int>(S), config_.guided ? "guided" : "unguided");
     if (safe_count == 0) {
       std::snprintf(text, sizeof(text), "largest clearance (none of %d %s samples safe), J=%.4g",
                     static_cast<int>(S), config_.guided ? "guided" : "unguided",

@@ -51,6 +51,7 @@ struct SagePlannerConfig {
   // The model's own entity forecasts are what the guidance weighs; this check asks only what
   // physics would, so a sample the energy ranks first but that drives into a walker on her present
   // course is not executed.
+  // "safe_progress": the progress rule's J + progress_weight * P over the same safe samples.
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
   double progress_weight = 1.0;

@@ -151,7 +151,7 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
           "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
             "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
-            "progress, safe)");
+            "progress, safe, safe_progress)");
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"consistency_weight": -1}})")
                 .rfind("suite.json: sage.consistency_weight: ", 0),
             0u);

@@ -167,7 +167,7 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
   } catch (const std::exception& e) {
     EXPECT_EQ(std::string(e.what()),
               "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
-              "progress, safe)");
+              "progress, safe, safe_progress)");
   }
   EXPECT_THROW(SagePlannerConfigFromJson({{"consistency_weight", -1.0}}, "p"), std::exception);
   config.consistency_weight = std::nan("");
@@ -287,6 +287,33 @@ TEST(SagePlannerTest, SafeSelectionTakesTheLowestEnergyAmongTheSamplesThatKeepCl
     EXPECT_EQ(safe.chosen_sample, expected(margin)) << margin;
     EXPECT_NE(safe.choice.find("safe"), std::string::npos) << safe.choice;
   }
+  // safe_progress: the progress rule's J + w P among the safe samples (here those clear of the
+  // wall: the margin asks nothing of the people), P by hand as in the progress test.
+  auto progress = [&](const JointSample& sample) {
+    double sum = 0.0;
+    for (size_t j = 0; j < o.robots.size(); ++j) {
+      const Eigen::Vector2d goal = o.robots[j].LocalOrFinalGoal();
+      const double start = (o.robots[j].position - goal).norm();
+      for (const Eigen::Vector2d& p : IntegratePositions(o.robots[j].position, sample[j])) {
+        sum += (p - goal).norm() - start;
+      }
+    }
+    return sum / kPredSteps;
+  };
+  config.selection = "safe_progress";
+  config.safety_margin = -10.0;
+  config.progress_weight = 1e6;
+  int by_progress = -1;
+  for (int s = 0; s < static_cast<int>(gaps.size()); ++s) {
+    if (gaps[s].wall < 0.0) continue;
+    const auto score = [&](int k) {
+      return paper.sample_energy[k] + 1e6 * progress(paper.robot_samples[k]);
+    };
+    if (by_progress < 0 || score(s) < score(by_progress)) by_progress = s;
+  }
+  ASSERT_GE(by_progress, 0);
+  EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, by_progress);
+  config.selection = "safe";
   int walled = 0;
   for (const Gaps& g : gaps) walled += g.wall < 0.0 ? 1 : 0;
   EXPECT_GT(walled, 0) << "no sample met the wall: the test does not test it";
