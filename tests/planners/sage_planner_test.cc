@@ -180,20 +180,23 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
   EXPECT_EQ(read.consistency_weight, 2.5);
 }
 
+// P of SagePlannerConfig::selection by hand: the mean over the horizon of the change in distance
+// to each robot's goal, summed over the robots.
+double HandProgress(const Observation& o, const JointSample& sample) {
+  double sum = 0.0;
+  for (size_t j = 0; j < o.robots.size(); ++j) {
+    const Eigen::Vector2d goal = o.robots[j].LocalOrFinalGoal();
+    const double start = (o.robots[j].position - goal).norm();
+    for (const Eigen::Vector2d& p : IntegratePositions(o.robots[j].position, sample[j])) {
+      sum += (p - goal).norm() - start;
+    }
+  }
+  return sum / kPredSteps;
+}
+
 TEST(SagePlannerTest, ProgressSelectionPrefersTheSamplesThatCloseOnTheGoal) {
   const Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/3, /*seed=*/5);
-  // Hand-computed P of every sample: the mean change in distance to each robot's goal, summed.
-  auto progress = [&](const JointSample& sample) {
-    double sum = 0.0;
-    for (size_t j = 0; j < o.robots.size(); ++j) {
-      const Eigen::Vector2d goal = o.robots[j].LocalOrFinalGoal();
-      const double start = (o.robots[j].position - goal).norm();
-      for (const Eigen::Vector2d& p : IntegratePositions(o.robots[j].position, sample[j])) {
-        sum += (p - goal).norm() - start;
-      }
-    }
-    return sum / kPredSteps;
-  };
+  const auto progress = [&](const JointSample& sample) { return HandProgress(o, sample); };
   SagePlannerConfig config;
   const PlanSet paper = SmallPlanner(config).Plan(o, 9);
   config.selection = "progress";
@@ -288,18 +291,8 @@ TEST(SagePlannerTest, SafeSelectionTakesTheLowestEnergyAmongTheSamplesThatKeepCl
     EXPECT_NE(safe.choice.find("safe"), std::string::npos) << safe.choice;
   }
   // safe_progress: the progress rule's J + w P among the safe samples (here those clear of the
-  // wall: the margin asks nothing of the people), P by hand as in the progress test.
-  auto progress = [&](const JointSample& sample) {
-    double sum = 0.0;
-    for (size_t j = 0; j < o.robots.size(); ++j) {
-      const Eigen::Vector2d goal = o.robots[j].LocalOrFinalGoal();
-      const double start = (o.robots[j].position - goal).norm();
-      for (const Eigen::Vector2d& p : IntegratePositions(o.robots[j].position, sample[j])) {
-        sum += (p - goal).norm() - start;
-      }
-    }
-    return sum / kPredSteps;
-  };
+  // wall: the margin asks nothing of the people).
+  const auto progress = [&](const JointSample& sample) { return HandProgress(o, sample); };
   config.selection = "safe_progress";
   config.safety_margin = -10.0;
   config.progress_weight = 1e6;
