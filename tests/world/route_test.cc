@@ -95,7 +95,9 @@ TEST(RouteTest, APrebuiltGridGivesTheSameRoutes) {
       for (const RouteGrid* g : {&grid, &other}) {
         const std::optional<Route> cached = PlanRoute(layout, a, b, options, g);
         ASSERT_EQ(plain.has_value(), cached.has_value()) << LayoutName(type) << " " << i;
-        if (plain) EXPECT_EQ(plain->points, cached->points) << LayoutName(type) << " " << i;
+        if (plain) {
+          EXPECT_EQ(plain->points, cached->points) << LayoutName(type) << " " << i;
+        }
       }
       detours += plain && plain->points.size() > 2 ? 1 : 0;
     }
