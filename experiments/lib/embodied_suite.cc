@@ -343,12 +343,8 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
     if (cell.selection != "lowest_energy") {
       j["selection"] = cell.selection;
       j["consistency_weight"] = cell.consistency_weight;
-      if (cell.selection == "progress" || cell.selection == "safe_progress") {
-        j["progress_weight"] = cell.progress_weight;
-      }
-      if (cell.selection == "safe" || cell.selection == "safe_progress") {
-        j["safety_margin"] = cell.safety_margin;
-      }
+      if (SelectionUsesProgressWeight(cell.selection)) j["progress_weight"] = cell.progress_weight;
+      if (SelectionUsesSafetyMargin(cell.selection)) j["safety_margin"] = cell.safety_margin;
     }
     if (cell.precision != "float32") j["precision"] = cell.precision;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;

@@ -82,6 +82,16 @@ double PlanProgress(const Observation& observation, const JointSample& sample) {
   return sum / kPredSteps;
 }
 
+VelocitySequence ConstantVelocity(const EntityObservation& e) {
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  if (e.valid[kObsSteps - 1] && e.valid[kObsSteps - 2]) {
+    v = (e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt;
+  }
+  VelocitySequence seq;
+  seq.fill(v);
+  return seq;
+}
+
 // The slack of SagePlannerConfig::selection "safe" (m; >= 0: safe): over the first kSafetySteps
 // steps of `sample`, the smallest of the gaps between a robot's circumscribed circle and an
 // entity's (the entity at its last observed velocity) or another robot's (as sampled) less
@@ -95,10 +105,7 @@ double PlanSlack(const Observation& observation, const JointSample& sample, doub
   for (const EntityObservation& e : observation.entities) {
     if (!e.valid[kObsSteps - 1]) continue;
     entity_position.push_back(e.position());
-    entity_velocity.push_back(
-        e.valid[kObsSteps - 2]
-            ? Eigen::Vector2d((e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt)
-            : Eigen::Vector2d::Zero());
+    entity_velocity.push_back(ConstantVelocity(e)[0]);
     entity_radius.push_back(CircumscribedRadius(e.geometry.x(), e.geometry.y()));
   }
   std::vector<Eigen::Vector2d> p(robots);
@@ -136,16 +143,6 @@ void ReadWeights(JsonFields& f, EnergyWeights& w) {
   f.Bool("use_obs", w.use_obs);
 }
 
-VelocitySequence ConstantVelocity(const EntityObservation& e) {
-  Eigen::Vector2d v = Eigen::Vector2d::Zero();
-  if (e.valid[kObsSteps - 1] && e.valid[kObsSteps - 2]) {
-    v = (e.history[kObsSteps - 1] - e.history[kObsSteps - 2]) / kStepDt;
-  }
-  VelocitySequence seq;
-  seq.fill(v);
-  return seq;
-}
-
 JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
   // agents: [A, T, 2] float (m/s), CPU contiguous.
   JointSample out(count);
@@ -158,6 +155,14 @@ JointSample Decode(const torch::Tensor& agents, int64_t first, int64_t count) {
 }
 
 }  // namespace
+
+bool SelectionUsesProgressWeight(const std::string& rule) {
+  return rule == "progress" || rule == "safe_progress";
+}
+
+bool SelectionUsesSafetyMargin(const std::string& rule) {
+  return rule == "safe" || rule == "safe_progress";
+}
 
 std::string SelectionRuleProblem(const std::string& rule) {
   if (rule == "lowest_energy" || rule == "consistent" || rule == "progress" || rule == "safe" ||
@@ -202,7 +207,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
                       {"consistency_weight", c.consistency_weight},
                       {"progress_weight", c.progress_weight}};
   // Written only when not the default, so that records of float32 runs keep their keys.
-  if (c.selection == "safe" || c.selection == "safe_progress") j["safety_margin"] = c.safety_margin;
+  if (SelectionUsesSafetyMargin(c.selection)) j["safety_margin"] = c.safety_margin;
   if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
   if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
   return j;
@@ -340,8 +345,8 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
         {term_a[s][0], term_a[s][1], term_a[s][2], term_a[s][3], term_a[s][4]});
   }
   const bool consistent = config_.selection == "consistent";
-  const bool safe = config_.selection == "safe" || config_.selection == "safe_progress";
-  const bool progress = config_.selection == "progress" || config_.selection == "safe_progress";
+  const bool safe = SelectionUsesSafetyMargin(config_.selection);
+  const bool progress = SelectionUsesProgressWeight(config_.selection);
   std::vector<double> score = plan.sample_energy;
   // The rule's own term, C or P, added to J with its weight.
   std::vector<double> term(S, 0.0);

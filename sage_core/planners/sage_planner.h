@@ -70,6 +70,10 @@ inline constexpr int kSafetySteps = 5;
 // Empty for a known SagePlannerConfig::selection rule, else "unknown rule '<rule>' (known: ...)"
 // for the reader of whichever file or option named it.
 std::string SelectionRuleProblem(const std::string& rule);
+// Whether a selection rule reads SagePlannerConfig::progress_weight ("progress",
+// "safe_progress") or safety_margin ("safe", "safe_progress"): records carry only what it reads.
+bool SelectionUsesProgressWeight(const std::string& rule);
+bool SelectionUsesSafetyMargin(const std::string& rule);
 
 nlohmann::json ToJson(const SagePlannerConfig& config);
 SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const std::string& what);
