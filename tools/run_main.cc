@@ -118,6 +118,11 @@ int main(int argc, char** argv) {
                  "safe_progress: progress among those)")
       ->check(CLI::IsMember({"lowest_energy", "consistent", "progress", "safe", "safe_progress"}))
       ->capture_default_str();
+  app.add_option("--frame", sage_options.frame,
+                 "SAGE: the frame the model samples in (world: the paper's world axes; goal: "
+                 "each robot's own frame, +x toward its local goal, the samples shared out)")
+      ->check(CLI::IsMember({"world", "goal"}))
+      ->capture_default_str();
   app.add_option("--consistency-weight", sage_options.consistency_weight,
                  "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")
       ->check(sage::NonNegativeFinite())

@@ -236,6 +236,10 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     if (const std::string problem = GemmPrecisionProblem(c.precision); !problem.empty()) {
       s.Fail("precision", problem);
     }
+    s.String("frame", c.frame);
+    if (const std::string problem = FrameProblem(c.frame); !problem.empty()) {
+      s.Fail("frame", problem);
+    }
     s.RejectUnknown();
   }
   const bool wants_sdd =
@@ -309,6 +313,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.progress_weight = config.progress_weight;
             cell.safety_margin = config.safety_margin;
             cell.precision = config.precision;
+            cell.frame = config.frame;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
           cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
@@ -347,6 +352,7 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
       if (SelectionUsesSafetyMargin(cell.selection)) j["safety_margin"] = cell.safety_margin;
     }
     if (cell.precision != "float32") j["precision"] = cell.precision;
+    if (cell.frame != "world") j["frame"] = cell.frame;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
   return j;
@@ -387,6 +393,10 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.String("precision", cell.precision);
       if (const std::string problem = GemmPrecisionProblem(cell.precision); !problem.empty()) {
         f.Fail("precision", problem);
+      }
+      f.String("frame", cell.frame);
+      if (const std::string problem = FrameProblem(cell.frame); !problem.empty()) {
+        f.Fail("frame", problem);
       }
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }
@@ -464,6 +474,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.progress_weight = c.progress_weight;
     options.sage.safety_margin = c.safety_margin;
     options.sage.precision = ParseGemmPrecision(c.precision, "cell " + cell.key);
+    options.sage.frame = c.frame;
   }
   Scenario scenario;
   try {

@@ -61,6 +61,7 @@ struct EmbodiedSuiteConfig {
   double progress_weight = 1.0;
   double safety_margin = 0.1;         // SagePlannerConfig::safety_margin, under "safe"
   std::string precision = "float32";  // SagePlannerConfig::precision: "float32" or "bf16"
+  std::string frame = "world";        // SagePlannerConfig::frame: "world" or "goal"
   double deadline = kStepDt;          // wall seconds before a plan counts as a miss
 };
 
@@ -101,6 +102,7 @@ struct EmbodiedCell {
   double progress_weight = 1.0;       // written only under "progress", for the same reason
   double safety_margin = 0.1;         // written only under "safe", for the same reason
   std::string precision = "float32";  // written only when "bf16", for the same reason
+  std::string frame = "world";        // written only when "goal", for the same reason
   std::string checkpoint_sha256;
 };
 

@@ -287,6 +287,16 @@ SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& co
   return Build({{&observation, nullptr, "observation"}}, config, options);
 }
 
+SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& config,
+                           const std::vector<double>& rotations) {
+  SceneBatchOptions options;
+  options.with_target = false;
+  options.with_energy = true;
+  options.rotations = rotations;
+  const std::vector<SceneSource> sources(rotations.size(), {&observation, nullptr, "observation"});
+  return Build(sources, config, options);
+}
+
 EnergyContext RepeatRows(const EnergyContext& c, int64_t times) {
   auto rep = [times](const torch::Tensor& t) {
     std::vector<int64_t> reps(t.dim(), 1);

@@ -71,6 +71,12 @@ SceneBatch BuildSceneBatch(const std::vector<const SceneWindow*>& windows,
 // One planning observation: encoder inputs and energy context, no target.
 SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& config);
 
+// The same observation once per angle, scene b rotated about the robots' mean position by
+// rotations[b] radians (positions, velocities, goals, headings, obstacles): one plan sampled in
+// several frames (SagePlannerConfig::frame).
+SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& config,
+                           const std::vector<double>& rotations);
+
 // The energy context with every row repeated `times` times, sample-major (row s * B + b).
 EnergyContext RepeatRows(const EnergyContext& context, int64_t times);
 

@@ -1,5 +1,6 @@
 #include "sage_core/planners/sage_planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,25 @@ void ValidateSelection(const SagePlannerConfig& config) {
       config.safety_margin > 10.0) {
     throw ModelError("SAGE planner: safety_margin: must be in [-10, 10] m");
   }
+  if (const std::string problem = FrameProblem(config.frame); !problem.empty()) {
+    throw ModelError("SAGE planner: frame: " + problem);
+  }
+}
+
+// Samples [S, B, A, T, 2] (normalised, scene b in the frame rotated by angles[b], or world axes
+// when angles is empty) as world-frame velocities [count, A, T, 2] in m/s: scene b's samples in
+// turn, each rotated back, the first `count` kept.
+torch::Tensor WorldVelocities(const torch::Tensor& samples, const std::vector<double>& angles,
+                              double velocity_scale, int64_t count) {
+  if (angles.empty()) return samples.select(1, 0) * velocity_scale;
+  std::vector<torch::Tensor> groups;
+  for (size_t b = 0; b < angles.size(); ++b) {
+    // v_world = R(-a) v: as a row vector, v R(a) with R(a) = [[c, -s], [s, c]].
+    const double c = std::cos(angles[b]), sn = std::sin(angles[b]);
+    const torch::Tensor back = torch::tensor({{c, -sn}, {sn, c}}, samples.options());
+    groups.push_back(torch::matmul(samples.select(1, static_cast<int64_t>(b)), back));
+  }
+  return (torch::cat(groups, 0).narrow(0, 0, count) * velocity_scale).contiguous();
 }
 
 // C of SagePlannerConfig::selection: how far sample `sample` takes the robots from the plans they
@@ -173,6 +193,20 @@ std::string SelectionRuleProblem(const std::string& rule) {
          "' (known: lowest_energy, consistent, progress, safe, safe_progress)";
 }
 
+std::string FrameProblem(const std::string& frame) {
+  if (frame == "world" || frame == "goal") return "";
+  return "unknown frame '" + frame + "' (known: world, goal)";
+}
+
+std::vector<double> GoalFrameAngles(const Observation& observation) {
+  std::vector<double> angles;
+  for (const RobotObservation& r : observation.robots) {
+    const Eigen::Vector2d d = r.LocalOrFinalGoal() - r.position;
+    angles.push_back(d.norm() > 1e-6 ? -std::atan2(d.y(), d.x()) : -r.heading);
+  }
+  return angles;
+}
+
 nlohmann::json ToJson(const SagePlannerConfig& c) {
   const EnergyWeights& w = c.guidance.weights;
   nlohmann::json j = {{"checkpoint", c.checkpoint},
@@ -210,6 +244,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
   if (SelectionUsesSafetyMargin(c.selection)) j["safety_margin"] = c.safety_margin;
   if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
   if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
+  if (c.frame != "world") j["frame"] = c.frame;
   return j;
 }
 
@@ -244,6 +279,10 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.Double("safety_margin", c.safety_margin, -10.0, 10.0);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
+  }
+  f.String("frame", c.frame);
+  if (const std::string problem = FrameProblem(c.frame); !problem.empty()) {
+    f.Fail("frame", problem);
   }
   std::string precision = ToString(c.precision);
   f.String("precision", precision);
@@ -289,9 +328,17 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const ModelConfig& mc = model_->config();
+  // World axes, or one goal frame per robot (SagePlannerConfig::frame); the energy below is
+  // computed in world axes either way.
   const SceneBatch batch = BuildSceneBatch(observation, mc);
+  const std::vector<double> angles =
+      config_.frame == "goal" ? GoalFrameAngles(observation) : std::vector<double>{};
+  const SceneBatch framed =
+      angles.empty() ? SceneBatch{} : BuildSceneBatch(observation, mc, angles);
+  const SceneBatch& sampled = angles.empty() ? batch : framed;
+  const int64_t frames = std::max<int64_t>(1, static_cast<int64_t>(angles.size()));
   SamplerOptions options;
-  options.num_samples = config_.num_samples;
+  options.num_samples = static_cast<int>((config_.num_samples + frames - 1) / frames);
   options.stride = config_.stride;
   options.guided = config_.guided;
   options.two_stage = config_.two_stage;
@@ -302,14 +349,15 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   // The final energies are computed here rather than by the sampler, so that every term is kept.
   options.compute_energy = false;
   const uint64_t effective_seed = config_.seed_mode == "fixed" ? config_.fixed_seed : seed;
-  const SampleOutput out = SampleScenes(model_, batch, options, effective_seed);
+  const SampleOutput out = SampleScenes(model_, sampled, options, effective_seed);
 
   PlanSet plan;
   const int64_t S = config_.num_samples, R = batch.max_robots;
   const int num_robots = batch.num_robots[0];
   const std::vector<int>& perceived = batch.perceived[0];
-  const torch::Tensor velocities =
-      (out.samples.select(1, 0) * mc.norm.velocity_scale).to(torch::kCPU).contiguous();
+  const torch::Tensor world_velocities =
+      WorldVelocities(out.samples, angles, mc.norm.velocity_scale, S);  // [S, A, T, 2] m/s
+  const torch::Tensor velocities = world_velocities.to(torch::kCPU).contiguous();
   std::vector<VelocitySequence> extrapolated(observation.entities.size());
   std::vector<int> slot_of_entity(observation.entities.size(), -1);
   for (size_t k = 0; k < perceived.size(); ++k) slot_of_entity[perceived[k]] = static_cast<int>(k);
@@ -320,7 +368,7 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   EnergyTerms terms;
   {
     torch::NoGradGuard no_grad;
-    const torch::Tensor scene = out.samples.select(1, 0) * mc.norm.velocity_scale;  // [S, A, T, 2]
+    const torch::Tensor& scene = world_velocities;
     terms = ComputeEnergy(RepeatRows(batch.energy, S), scene.narrow(1, 0, R),
                           scene.narrow(1, R, batch.max_entities), options.guidance.weights);
   }
@@ -405,9 +453,9 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
     SamplerOptions unguided = options;
     unguided.guided = false;
     unguided.compute_energy = false;
-    const SampleOutput u = SampleScenes(model_, batch, unguided, effective_seed);
+    const SampleOutput u = SampleScenes(model_, sampled, unguided, effective_seed);
     const torch::Tensor uv =
-        (u.samples.select(1, 0) * mc.norm.velocity_scale).to(torch::kCPU).contiguous();
+        WorldVelocities(u.samples, angles, mc.norm.velocity_scale, S).to(torch::kCPU).contiguous();
     for (int64_t s = 0; s < S; ++s)
       plan.unguided_robot_samples.push_back(Decode(uv[s], 0, num_robots));
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "sage_core/guidance/guidance.h"
 #include "sage_core/model/gemm_precision.h"
@@ -61,7 +62,22 @@ struct SagePlannerConfig {
   GemmPrecision precision = GemmPrecision::kFloat32;
   // The reverse update (sampler.h): "spec" (SPEC section 5, the default) or "ddim".
   ReverseUpdate sampler = ReverseUpdate::kSpec;
+  // The frame the model samples in. "world" (the paper's): world axes about the robots' mean
+  // position. "goal": one frame per robot, rotated so that robot's direction to its local goal
+  // is +x, the samples shared out among them (sample s in robot s / ceil(S / N_r)'s frame) and
+  // rotated back; J, which is rotation invariant, then ranks them all. Augmentation trains a
+  // model on every direction, but a finite model is not exactly equivariant: the shipped
+  // controlled model's plans are twice as fast and kinematically cleaner heading +x as heading
+  // -x (docs/EMBODIED.md), so "goal" gives every robot the frame it was checked in.
+  std::string frame = "world";
 };
+
+// Empty for a known SagePlannerConfig::frame, else "unknown frame '<frame>' (known: world, goal)".
+std::string FrameProblem(const std::string& frame);
+
+// The rotation (rad) of each robot's goal frame: minus the angle of its local goal (its final goal
+// without a route) seen from its position, or of its heading when it stands on that goal.
+std::vector<double> GoalFrameAngles(const Observation& observation);
 
 // The look-ahead of SagePlannerConfig::selection "safe": 5 steps, 2 s, the stretch of a plan that
 // is executed or replanned before an entity's course can change much.

@@ -181,6 +181,32 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
             0u);
 }
 
+TEST(EmbodiedSuiteTest, GoalFrameReachesTheSageCellsOnlyWhenAsked) {
+  const std::string ok =
+      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
+          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"frame": "ego"}})"),
+            "suite.json: sage.frame: unknown frame 'ego' (known: world, goal)");
+  const std::vector<TableCell> plain =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  EXPECT_FALSE(plain[0].config.contains("frame"));  // world-frame cells keep their keys
+  const std::vector<TableCell> goal = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"frame": "goal"}})", "suite.json"), "abc");
+  ASSERT_EQ(goal.size(), 2u);
+  EXPECT_EQ(goal[0].config["frame"], "goal");
+  EXPECT_FALSE(goal[1].config.contains("frame"));  // Social Force samples nothing
+  EXPECT_EQ(EmbodiedCellFromJson(goal[0].config, "cell").frame, "goal");
+  nlohmann::json bad = goal[0].config;
+  bad["frame"] = "robot";
+  try {
+    EmbodiedCellFromJson(bad, "cell.json");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("frame: unknown frame 'robot'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok =
       R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],

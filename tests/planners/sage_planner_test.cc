@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -123,6 +124,111 @@ TEST(SagePlannerTest, ConfigReadsEverySwitchAndRejectsUnknownFields) {
     EXPECT_EQ(
         std::string(e.what()).rfind("planner.json: weights.w_gaol: unknown key (allowed: ", 0), 0u)
         << e.what();
+  }
+}
+
+// The observation turned by `angle` about the world origin: everything a planner reads.
+Observation Rotated(Observation o, double angle) {
+  const Eigen::Rotation2Dd rot(angle);
+  for (RobotObservation& r : o.robots) {
+    r.position = rot * r.position;
+    r.velocity = rot * r.velocity;
+    r.heading += angle;
+    r.goal = rot * r.goal;
+    if (r.local_goal) r.local_goal = rot * *r.local_goal;
+    for (Eigen::Vector2d& p : r.history) p = rot * p;
+    for (Eigen::Vector2d& p : r.current_plan) p = rot * p;
+  }
+  for (EntityObservation& e : o.entities) {
+    for (Eigen::Vector2d& p : e.history) p = rot * p;
+  }
+  for (Obstacle& ob : o.obstacles) {
+    ob.center = rot * ob.center;
+    ob.yaw += angle;
+  }
+  return o;
+}
+
+TEST(SagePlannerTest, GoalFrameAnglesPointEachRobotAtItsLocalGoal) {
+  Observation o;
+  RobotObservation a, b, c;
+  a.position = {1.0, 1.0};
+  a.goal = {1.0, 9.0};  // due north: the frame turns by -90 degrees
+  b.position = {0.0, 0.0};
+  b.goal = {5.0, 0.0};
+  b.local_goal = Eigen::Vector2d(-2.0, -2.0);  // the local goal, not the final one, counts
+  c.position = {3.0, 3.0};
+  c.goal = {3.0, 3.0};  // standing on its goal: its heading
+  c.heading = 0.5;
+  o.robots = {a, b, c};
+  const std::vector<double> angles = GoalFrameAngles(o);
+  ASSERT_EQ(angles.size(), 3u);
+  EXPECT_NEAR(angles[0], -M_PI / 2, 1e-12);
+  EXPECT_NEAR(angles[1], 3 * M_PI / 4, 1e-12);
+  EXPECT_NEAR(angles[2], -0.5, 1e-12);
+}
+
+TEST(SagePlannerTest, GoalFramePlansTurnWithTheSceneAndWorldFramePlansDoNot) {
+  // An untrained model is far from equivariant, so the world frame's plans of a scene turned by
+  // 90 degrees are not its plans turned; sampled in each robot's goal frame they are, to float
+  // rounding, because both scenes reach the model in the same frame.
+  Observation o = MakeSyntheticObservation(/*robots=*/2, /*entities=*/4, /*seed=*/6);
+  Obstacle wall;
+  wall.center = {0.0, 6.0};
+  wall.half_extents = {4.0, 0.2};
+  wall.yaw = 0.3;
+  o.obstacles.push_back(wall);
+  const double angle = M_PI / 2;
+  const Observation turned = Rotated(o, angle);
+  const Eigen::Rotation2Dd rot(angle);
+  const auto max_difference = [&](const PlanSet& a, const PlanSet& b) {
+    double worst = 0.0;
+    for (size_t s = 0; s < a.robot_samples.size(); ++s) {
+      for (size_t j = 0; j < a.robot_samples[s].size(); ++j) {
+        for (int t = 0; t < kPredSteps; ++t) {
+          const Eigen::Vector2d d = rot * a.robot_samples[s][j][t] - b.robot_samples[s][j][t];
+          worst = std::max(worst, d.norm());
+        }
+      }
+    }
+    return worst;
+  };
+  SagePlannerConfig config;
+  config.num_samples = 6;
+  config.stride = 20;
+  SagePlanner world = SmallPlanner(config);
+  EXPECT_GT(max_difference(world.Plan(o, 3), world.Plan(turned, 3)), 0.05);
+  config.frame = "goal";
+  SagePlanner goal = SmallPlanner(config);
+  const PlanSet a = goal.Plan(o, 3), b = goal.Plan(turned, 3);
+  ASSERT_EQ(a.robot_samples.size(), 6u);  // 3 per robot's frame
+  EXPECT_LT(max_difference(a, b), 1e-3);
+  EXPECT_EQ(a.chosen_sample, b.chosen_sample);
+  for (size_t s = 0; s < a.sample_energy.size(); ++s) {
+    EXPECT_NEAR(a.sample_energy[s], b.sample_energy[s], 1e-3 * (1.0 + a.sample_energy[s]));
+  }
+  // Goal-frame samples are not the world frame's: the frame reaches the model.
+  EXPECT_NE(a.robot_samples, world.Plan(o, 3).robot_samples);
+}
+
+TEST(SagePlannerTest, FrameIsReadRecordedAndCheckedWhenThePlannerIsMade) {
+  SagePlannerConfig c = SagePlannerConfigFromJson({{"frame", "goal"}}, "planner.json");
+  EXPECT_EQ(c.frame, "goal");
+  EXPECT_EQ(ToJson(c).at("frame"), "goal");
+  EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("frame"));  // old records keep their keys
+  try {
+    SagePlannerConfigFromJson({{"frame", "robot"}}, "planner.json");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "planner.json: frame: unknown frame 'robot' (known: world, goal)");
+  }
+  c.frame = "ego";
+  try {
+    SmallPlanner(c);
+    FAIL();
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame: unknown frame 'ego'"), std::string::npos);
   }
 }
 

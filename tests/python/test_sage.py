@@ -65,3 +65,5 @@ def test_bad_observations_and_checkpoints_raise_input_error(tmp_path, planner):
         SagePlanner(str(bad))
     with pytest.raises(sh.InputError, match="^samples: "):
         SagePlanner(str(bad), samples=0)
+    with pytest.raises(sh.InputError, match=r"^frame: unknown frame 'ego' \(known: world, goal\)"):
+        SagePlanner(str(bad), frame="ego")
