@@ -1,10 +1,12 @@
 // SAGE itself in the closed loop: the shipped checkpoint of the main job drives a MuJoCo robot to
 // its goal 10 m away, and gets past a pedestrian who walks across its path without touching her.
 // The checkpoint before it reached the goal too but touched the walker in 6 of 8 seeds; the one
-// before that wandered near its start.
+// before that wandered near its start. In the goal frame it does the same heading north and west.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "harness/episode.h"
@@ -62,6 +64,63 @@ TEST(SageClosedLoopTest, ShippedCheckpointPassesAPedestrianCrossingItsPath) {
   EXPECT_GE(clean, 6);
   std::sort(clearances.begin(), clearances.end());
   EXPECT_GT(0.5 * (clearances[3] + clearances[4]), 0.7);
+}
+
+// OpenScenario (and its walker) turned by `angle` about the origin.
+Scenario Turned(Scenario s, double angle) {
+  const Eigen::Rotation2Dd rot(angle);
+  for (RobotSpec& r : s.robots) {
+    r.start = rot * r.start;
+    r.goal = rot * r.goal;
+    r.yaw += angle;
+  }
+  for (EntitySpec& e : s.entities) {
+    for (Eigen::Vector2d& p : e.trajectory->points) p = rot * p;
+  }
+  return s;
+}
+
+// In the world frame the shipped model drives at about half speed heading west or south
+// (docs/EMBODIED.md; north timed out 2-3 m short after 20 s on these seeds); in the goal frame
+// every direction is the model's +x, so the robot arrives as it does heading east.
+TEST(SageClosedLoopTest, GoalFrameDrivesNorthAndWestAsItDrivesEast) {
+  SagePlannerConfig config;
+  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
+  config.frame = "goal";
+  SagePlanner sage(config);
+  for (const double angle : {M_PI / 2, M_PI}) {
+    SCOPED_TRACE("turned by " + std::to_string(angle));
+    Scenario s = Turned(testing::OpenScenario(), angle);
+    s.seed = 2;
+    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir("sage_goal_frame"));
+    ASSERT_FALSE(r.failed) << r.failure;
+    const RobotMetrics& m = r.robots[0];
+    EXPECT_TRUE(m.success()) << "final distance " << m.final_goal_distance << " m";
+    EXPECT_GT(m.time_to_goal, 0.0);
+    EXPECT_LT(m.time_to_goal, 14.0);  // 9.3-9.8 s on seeds 1-3
+    EXPECT_LT(m.path_length, 1.3 * 9.5);
+  }
+}
+
+// The walker test driven west (the scene turned by 180 degrees) in the goal frame: at least six
+// clean passes of eight (seven on the shipped model).
+TEST(SageClosedLoopTest, GoalFramePassesThePedestrianHeadingWest) {
+  SagePlannerConfig config;
+  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
+  config.frame = "goal";
+  SagePlanner sage(config);
+  Scenario base = testing::OpenScenario();
+  base.duration = 25.0;
+  base.entities.push_back(testing::CrossingPedestrian());
+  Scenario s = Turned(base, M_PI);
+  int clean = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    s.seed = seed;
+    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir("sage_walker_west"));
+    ASSERT_FALSE(r.failed) << r.failure;
+    clean += r.robots[0].success() ? 1 : 0;
+  }
+  EXPECT_GE(clean, 6);
 }
 
 }  // namespace
