@@ -145,10 +145,14 @@ TEST(EmbodiedSuiteTest, CrowdMixReachesTheCellsAndTheirScenesAndBadSharesAreName
   EXPECT_EQ(ScenarioToJson(after), ScenarioToJson(EmbodiedCellScenario(typed, "")));
 }
 
+// A suite of SAGE and Social Force, one cell each, without its closing brace: the tests add a
+// "sage" object (or nothing) and close it.
+constexpr char kSageAndSocialForceSuite[] =
+    R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
+        "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+
 TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
-  const std::string ok =
-      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
-          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
             "suite.json: sage.selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
             "progress, safe, safe_progress)");
@@ -182,9 +186,7 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
 }
 
 TEST(EmbodiedSuiteTest, GoalFrameReachesTheSageCellsOnlyWhenAsked) {
-  const std::string ok =
-      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
-          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"frame": "ego"}})"),
             "suite.json: sage.frame: unknown frame 'ego' (known: world, goal)");
   const std::vector<TableCell> plain =
@@ -208,9 +210,7 @@ TEST(EmbodiedSuiteTest, GoalFrameReachesTheSageCellsOnlyWhenAsked) {
 }
 
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
-  const std::string ok =
-      R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
-          "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
+  const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"precision": "fp8"}})"),
             "suite.json: sage.precision: unknown precision 'fp8' (known: float32, bf16)");
   const std::vector<TableCell> plain =
