@@ -25,8 +25,8 @@ run="$build/tools/sage_run"
 fps=10
 still_at="${STILL_AT:-6}"
 threads="${THREADS:-1}"
-frame="${FRAME:-goal}"
-[[ "$frame" == world || "$frame" == goal ]] || { echo "embodied_videos.sh: FRAME: '$frame' is not world or goal" >&2; exit 2; }
+sample_frame="${FRAME:-goal}"
+[[ "$sample_frame" == world || "$sample_frame" == goal ]] || { echo "embodied_videos.sh: FRAME: '$sample_frame' is not world or goal" >&2; exit 2; }
 still_frame=$(printf 'frame_%06d.png' $((still_at * fps)))
 out_root=runs/embodied_videos
 mkdir -p "$out_root" docs/embodied
@@ -39,7 +39,7 @@ for name in "${cases[@]}"; do
   [[ "$name" == sdd_replay ]] && entities=replay
   echo "== $name"
   "$run" --scenario "$scenario" --planner sage --checkpoint "$checkpoint" --out "$out" \
-    --entities "$entities" --threads "$threads" --frame "$frame" --record --show-unguided \
+    --entities "$entities" --threads "$threads" --frame "$sample_frame" --record --show-unguided \
     --fps "$fps" --width 640 --height 480 --png-every $((still_at * fps)) || {
     rc=$?
     # 3: the episode ran and failed (recorded); anything else is an error.
