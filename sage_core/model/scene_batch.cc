@@ -297,6 +297,15 @@ SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& co
   return Build(sources, config, options);
 }
 
+std::vector<double> GoalFrameAngles(const Observation& observation) {
+  std::vector<double> angles;
+  for (const RobotObservation& r : observation.robots) {
+    const Eigen::Vector2d d = r.LocalOrFinalGoal() - r.position;
+    angles.push_back(d.norm() > 1e-6 ? -std::atan2(d.y(), d.x()) : -r.heading);
+  }
+  return angles;
+}
+
 EnergyContext RepeatRows(const EnergyContext& c, int64_t times) {
   auto rep = [times](const torch::Tensor& t) {
     std::vector<int64_t> reps(t.dim(), 1);

@@ -77,6 +77,12 @@ SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& co
 SceneBatch BuildSceneBatch(const Observation& observation, const ModelConfig& config,
                            const std::vector<double>& rotations);
 
+// The rotation (rad) of each robot's goal frame: minus the angle of its local goal (its final goal
+// without a route) seen from its position, or of its heading when it stands on that goal. The
+// frames SagePlannerConfig::frame "goal" samples in and TrainConfig::augment_frame "goal" trains
+// in.
+std::vector<double> GoalFrameAngles(const Observation& observation);
+
 // The energy context with every row repeated `times` times, sample-major (row s * B + b).
 EnergyContext RepeatRows(const EnergyContext& context, int64_t times);
 

@@ -14,6 +14,7 @@
 
 #include "common/atomic_file.h"
 #include "common/duration_text.h"
+#include "common/hash.h"
 #include "common/json_reader.h"
 #include "common/split_mix64.h"
 #include "sage_core/model/checkpoint.h"
@@ -62,6 +63,8 @@ nlohmann::json ToJson(const TrainConfig& c) {
                          {"float16_export", c.float16_export}};
   // Written only when set, so that the runs and checkpoints from before it still resume.
   if (c.robot_loss_weight != 1.0) json["robot_loss_weight"] = c.robot_loss_weight;
+  if (c.augment_frame != "random") json["augment_frame"] = c.augment_frame;
+  if (!c.init_checkpoint.empty()) json["init_checkpoint"] = c.init_checkpoint;
   return json;
 }
 
@@ -78,6 +81,11 @@ TrainConfig TrainConfigFromJson(const nlohmann::json& json, const std::string& w
   f.Double("grad_clip", c.grad_clip, 0.0, 1e9);
   f.UInt64("seed", c.seed);
   f.Bool("augment_rotation", c.augment_rotation);
+  f.String("augment_frame", c.augment_frame);
+  if (c.augment_frame != "random" && c.augment_frame != "goal") {
+    f.Fail("augment_frame", "unknown frame '" + c.augment_frame + "' (known: random, goal)");
+  }
+  f.String("init_checkpoint", c.init_checkpoint);
   f.Double("robot_loss_weight", c.robot_loss_weight, 1e-3, 1e3);
   f.Bool("normalise_from_data", c.normalise_from_data);
   f.Int64("checkpoint_every", c.checkpoint_every, 1, INT64_MAX);
@@ -112,6 +120,24 @@ VelocityStatistics ComputeVelocityStatistics(const std::vector<SceneWindow>& win
   return stats;
 }
 
+std::vector<double> AugmentationAngles(const std::vector<const SceneWindow*>& windows,
+                                       const TrainConfig& config, uint64_t step_seed) {
+  std::vector<double> angles;
+  if (!config.augment_rotation) return angles;
+  std::mt19937_64 rng(SplitMix64(step_seed ^ 0xA11CEULL));
+  std::uniform_real_distribution<double> uniform(0.0, 2.0 * std::acos(-1.0));
+  for (const SceneWindow* w : windows) {
+    if (config.augment_frame == "goal") {
+      const std::vector<double> frames = GoalFrameAngles(w->observation);
+      std::uniform_int_distribution<size_t> robot(0, frames.size() - 1);
+      angles.push_back(frames[robot(rng)]);
+    } else {
+      angles.push_back(uniform(rng));
+    }
+  }
+  return angles;
+}
+
 std::vector<int64_t> Trainer::EpochOrder(int64_t n, uint64_t seed, int64_t epoch) {
   std::vector<int64_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -128,7 +154,12 @@ Trainer::Trainer(TrainConfig config, const TrainingData& data, std::string out_d
     : config_(std::move(config)), data_(data), out_dir_(std::move(out_dir)) {
   if (data_.windows.empty()) throw ModelError("training: no windows");
   model_config_ = config_.model;
-  if (config_.normalise_from_data) {
+  if (!config_.init_checkpoint.empty()) {
+    LoadedCheckpoint init = LoadCheckpoint(config_.init_checkpoint);
+    init_model_ = init.model;
+    init_sha256_ = Sha256File(config_.init_checkpoint);
+    model_config_ = init.config;
+  } else if (config_.normalise_from_data) {
     const VelocityStatistics stats = ComputeVelocityStatistics(data_.windows, config_.model);
     if (!(stats.rms > 0.0)) throw ModelError("training: the data has no valid future velocity");
     model_config_.norm.velocity_scale = stats.rms;
@@ -153,6 +184,7 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
   const int64_t total_steps = batches_per_epoch * config_.epochs;
   nlohmann::json run_config = ToJson(config_);
   run_config["model"] = ToJson(model_config_);
+  if (!init_sha256_.empty()) run_config["init_checkpoint_sha256"] = init_sha256_;
 
   TrainSummary summary;
   int64_t step = 0, epoch = 0, batch_in_epoch = 0;
@@ -188,7 +220,7 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
     TruncateLog(log_path(), step);
   } else {
     torch::manual_seed(config_.seed);
-    model_ = SageModel(model_config_);
+    model_ = init_model_ ? init_model_ : SageModel(model_config_);
     model_->to(device);
     optimizer = std::make_unique<torch::optim::AdamW>(
         model_->parameters(),
@@ -236,11 +268,7 @@ TrainSummary Trainer::Run(const TrainRunOptions& options) {
       for (int64_t i = begin; i < end; ++i) windows.push_back(&data_.windows[order[i]]);
       const uint64_t step_seed = StepSeed(config_.seed, step);
       SceneBatchOptions batch_options;
-      if (config_.augment_rotation) {
-        std::mt19937_64 rng(SplitMix64(step_seed ^ 0xA11CEULL));
-        std::uniform_real_distribution<double> angle(0.0, 2.0 * std::acos(-1.0));
-        for (size_t i = 0; i < windows.size(); ++i) batch_options.rotations.push_back(angle(rng));
-      }
+      batch_options.rotations = AugmentationAngles(windows, config_, step_seed);
       SceneBatch batch = BuildSceneBatch(windows, model_config_, batch_options);
       if (device != torch::kCPU) {
         for (torch::Tensor* t :

@@ -26,6 +26,13 @@ struct TrainConfig {
   double grad_clip = 1.0;         // global L2 norm bound of the gradient; 0 disables
   uint64_t seed = 1;              // model init, data order (seed, epoch), noise (seed, step)
   bool augment_rotation = false;  // rotate each training scene about its origin at random
+  // How augment_rotation turns a scene: "random" (a uniform angle) or "goal" (into the goal frame
+  // of one of its robots, chosen at random: the frames SagePlannerConfig::frame "goal" samples
+  // in, so that a model trained so is used as it was trained).
+  std::string augment_frame = "random";
+  // Weights to start from (fine-tuning) instead of a seeded initialisation. Its model config,
+  // normalisation included, replaces `model`; the optimizer starts afresh.
+  std::string init_checkpoint;
   // Weight of a robot's loss entries against an entity's (SageModelImpl::DiffusionLoss); 1 is
   // the paper's plain mean.
   double robot_loss_weight = 1.0;
@@ -40,6 +47,11 @@ struct TrainConfig {
 nlohmann::json ToJson(const TrainConfig& config);
 // `what` names the config file in errors.
 TrainConfig TrainConfigFromJson(const nlohmann::json& json, const std::string& what);
+
+// The angles (rad) by which the training batch of `windows` at the step with seed `step_seed` is
+// rotated: empty without augment_rotation.
+std::vector<double> AugmentationAngles(const std::vector<const SceneWindow*>& windows,
+                                       const TrainConfig& config, uint64_t step_seed);
 
 struct VelocityStatistics {
   double rms = 0.0;      // over every valid future velocity component (m/s)
@@ -90,6 +102,8 @@ class Trainer {
   std::string out_dir_;
   ModelConfig model_config_;
   SageModel model_{nullptr};
+  SageModel init_model_{nullptr};  // TrainConfig::init_checkpoint's weights, when set
+  std::string init_sha256_;
 };
 
 }  // namespace sage

@@ -198,15 +198,6 @@ std::string FrameProblem(const std::string& frame) {
   return "unknown frame '" + frame + "' (known: world, goal)";
 }
 
-std::vector<double> GoalFrameAngles(const Observation& observation) {
-  std::vector<double> angles;
-  for (const RobotObservation& r : observation.robots) {
-    const Eigen::Vector2d d = r.LocalOrFinalGoal() - r.position;
-    angles.push_back(d.norm() > 1e-6 ? -std::atan2(d.y(), d.x()) : -r.heading);
-  }
-  return angles;
-}
-
 nlohmann::json ToJson(const SagePlannerConfig& c) {
   const EnergyWeights& w = c.guidance.weights;
   nlohmann::json j = {{"checkpoint", c.checkpoint},

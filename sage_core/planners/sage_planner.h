@@ -75,10 +75,6 @@ struct SagePlannerConfig {
 // Empty for a known SagePlannerConfig::frame, else "unknown frame '<frame>' (known: world, goal)".
 std::string FrameProblem(const std::string& frame);
 
-// The rotation (rad) of each robot's goal frame: minus the angle of its local goal (its final goal
-// without a route) seen from its position, or of its heading when it stands on that goal.
-std::vector<double> GoalFrameAngles(const Observation& observation);
-
 // The look-ahead of SagePlannerConfig::selection "safe": 5 steps, 2 s, the stretch of a plan that
 // is executed or replanned before an entity's course can change much.
 inline constexpr int kSafetySteps = 5;

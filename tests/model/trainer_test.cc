@@ -2,14 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "common/hash.h"
 #include "model_test_util.h"
 #include "sage_core/data/dataset.h"
 #include "sage_core/data/dataset_spec.h"
 #include "sage_core/model/checkpoint.h"
 #include "sage_core/model/model_error.h"
+#include "sage_core/model/scene_batch.h"
 
 namespace sage {
 namespace {
@@ -117,6 +121,72 @@ TEST(TrainerTest, ResumeWithAnotherConfigNamesTheField) {
         << e.what();
   }
   fs::remove_all(dir);
+}
+
+TEST(TrainerTest, GoalFrameAugmentationTurnsEachSceneIntoOneOfItsRobotsGoalFrames) {
+  TrainConfig config = SmallTraining();
+  config.augment_frame = "goal";
+  const TrainingData data = LoadTrainingData(config.data);
+  std::vector<const SceneWindow*> windows;
+  for (const SceneWindow& w : data.windows) windows.push_back(&w);
+  const std::vector<double> angles = AugmentationAngles(windows, config, 5);
+  ASSERT_EQ(angles.size(), windows.size());
+  SceneBatchOptions options;
+  options.rotations = angles;
+  const SceneBatch batch = BuildSceneBatch(windows, config.model, options);
+  for (size_t b = 0; b < windows.size(); ++b) {
+    // One robot's goal offset lies along +x after the turn: that robot's goal frame.
+    const std::vector<double> frames = GoalFrameAngles(windows[b]->observation);
+    int along_x = 0;
+    for (size_t j = 0; j < frames.size(); ++j) {
+      const double gx = batch.robot_goal[b][j][0].item<double>();
+      const double gy = batch.robot_goal[b][j][1].item<double>();
+      along_x += std::abs(gy) < 1e-5 * (1.0 + std::abs(gx)) && gx > 0.0 ? 1 : 0;
+    }
+    EXPECT_GE(along_x, 1) << "window " << b;
+    EXPECT_NE(std::find(frames.begin(), frames.end(), angles[b]), frames.end()) << "window " << b;
+  }
+  EXPECT_EQ(AugmentationAngles(windows, config, 5), angles);  // seeded by the step
+  config.augment_frame = "random";
+  EXPECT_NE(AugmentationAngles(windows, config, 5), angles);
+  config.augment_rotation = false;
+  EXPECT_TRUE(AugmentationAngles(windows, config, 5).empty());
+  nlohmann::json bad = ToJson(SmallTraining());
+  bad["augment_frame"] = "robot";
+  try {
+    TrainConfigFromJson(bad, "train.json");
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "train.json: augment_frame: unknown frame 'robot' (known: random, goal)");
+  }
+  EXPECT_FALSE(ToJson(SmallTraining()).contains("augment_frame"));  // old runs still resume
+}
+
+TEST(TrainerTest, InitCheckpointStartsFromItsWeightsAndRecordsItsHash) {
+  TrainConfig config = SmallTraining();
+  config.epochs = 1;
+  const TrainingData data = LoadTrainingData(config.data);
+  const fs::path first = TempDir("init_first"), second = TempDir("init_second");
+  Trainer(config, data, first.string()).Run();
+  const std::string init = (first / "model.ckpt").string();
+  // A zero learning rate (and so zero weight decay) leaves the weights as they start.
+  config.init_checkpoint = init;
+  config.learning_rate = 0.0;
+  config.model.denoiser.layers += 1;  // replaced by the checkpoint's model config
+  Trainer tuned(config, data, second.string());
+  EXPECT_EQ(tuned.model_config().denoiser.layers, SmallTraining().model.denoiser.layers);
+  tuned.Run();
+  const LoadedCheckpoint start = LoadCheckpoint(init);
+  const LoadedCheckpoint end = LoadCheckpoint((second / "model.ckpt").string());
+  for (const auto& p : start.model->named_parameters()) {
+    EXPECT_TRUE(torch::equal(p.value(), end.model->named_parameters()[p.key()])) << p.key();
+  }
+  EXPECT_EQ(end.meta.training["config"]["init_checkpoint_sha256"], Sha256File(init));
+  config.init_checkpoint = (first / "missing.ckpt").string();
+  EXPECT_THROW(Trainer(config, data, second.string()), ModelError);
+  fs::remove_all(first);
+  fs::remove_all(second);
 }
 
 TEST(TrainerTest, NormalisationComesFromTheData) {
