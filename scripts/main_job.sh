@@ -7,12 +7,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh build
 out="${SAGE_MAIN_OUT:-runs/main}"
 # --frame goal: each robot's samples are drawn with the scene turned so that its local goal lies
-# along +x; in the world frame the shipped model drives at its trained speed only heading about
-# east (docs/EMBODIED.md, "The frame the model samples in").
+# along +x (the model was fine-tuned in those frames); in the world frame the controlled model
+# drives at its trained speed only heading about east (docs/EMBODIED.md, "The frame the model
+# samples in"). --arrival through: the goal the model sees stays a lookahead ahead, through the
+# final goal, so that the robot does not crawl to a stop short of it ("Arrival").
 build/tools/sage_run \
   --scenario scenarios/crossing.json \
-  --planner sage --checkpoint checkpoints/sage_sim_controlled.ckpt \
-  --frame goal \
+  --planner sage --checkpoint checkpoints/sage_sim_controlled_goal_frame.ckpt \
+  --frame goal --arrival through \
   --out "$out" \
   --record --progress --threads 1  # one thread: planning is small tensors, and a second thread
                                    # spinning against a busy core made a plan 10x slower here

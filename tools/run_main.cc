@@ -123,6 +123,12 @@ int main(int argc, char** argv) {
                  "each robot's own frame, +x toward its local goal, the samples shared out)")
       ->check(CLI::IsMember({"world", "goal"}))
       ->capture_default_str();
+  app.add_option("--arrival", sage_options.arrival,
+                 "SAGE: how a robot comes to its final goal (model: conditioned on the route's "
+                 "goal, as trained; through: on a point held the lookahead away beyond it, the "
+                 "goal check stopping the robot)")
+      ->check(CLI::IsMember({"model", "through"}))
+      ->capture_default_str();
   app.add_option("--consistency-weight", sage_options.consistency_weight,
                  "SAGE: weight of the plan deviation (1/m^2) under --selection consistent")
       ->check(sage::NonNegativeFinite())
@@ -134,6 +140,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--progress-weight", sage_options.progress_weight,
                  "SAGE: weight of the change in goal distance (1/m) under --selection progress")
+      ->check(sage::NonNegativeFinite())
+      ->capture_default_str();
+  app.add_option("--stall-progress-weight", sage_options.stall_progress_weight,
+                 "SAGE: while a robot has stalled short of its goal, weight (1/m) of the change in "
+                 "goal distance added to the selection's score (0: off)")
       ->check(sage::NonNegativeFinite())
       ->capture_default_str();
   app.add_option("--w-obs", sage_options.guidance.weights.w_obs,

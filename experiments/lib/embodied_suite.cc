@@ -231,6 +231,7 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     }
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
+    s.Double("stall_progress_weight", c.stall_progress_weight, 0.0, 1e6);
     s.Double("safety_margin", c.safety_margin, -10.0, 10.0);
     s.String("precision", c.precision);
     if (const std::string problem = GemmPrecisionProblem(c.precision); !problem.empty()) {
@@ -239,6 +240,10 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     s.String("frame", c.frame);
     if (const std::string problem = FrameProblem(c.frame); !problem.empty()) {
       s.Fail("frame", problem);
+    }
+    s.String("arrival", c.arrival);
+    if (const std::string problem = ArrivalProblem(c.arrival); !problem.empty()) {
+      s.Fail("arrival", problem);
     }
     s.RejectUnknown();
   }
@@ -311,9 +316,11 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.selection = config.selection;
             cell.consistency_weight = config.consistency_weight;
             cell.progress_weight = config.progress_weight;
+            cell.stall_progress_weight = config.stall_progress_weight;
             cell.safety_margin = config.safety_margin;
             cell.precision = config.precision;
             cell.frame = config.frame;
+            cell.arrival = config.arrival;
             cell.checkpoint_sha256 = checkpoint_sha256;
           }
           cells.push_back({CellKey(planner, set, n, seed), EmbodiedCellJson(cell)});
@@ -353,6 +360,8 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
     }
     if (cell.precision != "float32") j["precision"] = cell.precision;
     if (cell.frame != "world") j["frame"] = cell.frame;
+    if (cell.arrival != "model") j["arrival"] = cell.arrival;
+    if (cell.stall_progress_weight > 0.0) j["stall_progress_weight"] = cell.stall_progress_weight;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
   return j;
@@ -389,6 +398,7 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       }
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
+      f.Double("stall_progress_weight", cell.stall_progress_weight, 0.0, 1e6);
       f.Double("safety_margin", cell.safety_margin, -10.0, 10.0);
       f.String("precision", cell.precision);
       if (const std::string problem = GemmPrecisionProblem(cell.precision); !problem.empty()) {
@@ -397,6 +407,10 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.String("frame", cell.frame);
       if (const std::string problem = FrameProblem(cell.frame); !problem.empty()) {
         f.Fail("frame", problem);
+      }
+      f.String("arrival", cell.arrival);
+      if (const std::string problem = ArrivalProblem(cell.arrival); !problem.empty()) {
+        f.Fail("arrival", problem);
       }
       f.String("checkpoint_sha256", cell.checkpoint_sha256, true);
     }
@@ -472,9 +486,11 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.selection = c.selection;
     options.sage.consistency_weight = c.consistency_weight;
     options.sage.progress_weight = c.progress_weight;
+    options.sage.stall_progress_weight = c.stall_progress_weight;
     options.sage.safety_margin = c.safety_margin;
     options.sage.precision = ParseGemmPrecision(c.precision, "cell " + cell.key);
     options.sage.frame = c.frame;
+    options.sage.arrival = c.arrival;
   }
   Scenario scenario;
   try {

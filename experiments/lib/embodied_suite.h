@@ -59,10 +59,12 @@ struct EmbodiedSuiteConfig {
   std::string selection = "lowest_energy";  // SagePlannerConfig::selection
   double consistency_weight = 1.0;
   double progress_weight = 1.0;
-  double safety_margin = 0.1;         // SagePlannerConfig::safety_margin, under "safe"
-  std::string precision = "float32";  // SagePlannerConfig::precision: "float32" or "bf16"
-  std::string frame = "world";        // SagePlannerConfig::frame: "world" or "goal"
-  double deadline = kStepDt;          // wall seconds before a plan counts as a miss
+  double safety_margin = 0.1;          // SagePlannerConfig::safety_margin, under "safe"
+  std::string precision = "float32";   // SagePlannerConfig::precision: "float32" or "bf16"
+  std::string frame = "world";         // SagePlannerConfig::frame: "world" or "goal"
+  std::string arrival = "model";       // SagePlannerConfig::arrival: "model" or "through"
+  double stall_progress_weight = 0.0;  // SagePlannerConfig::stall_progress_weight
+  double deadline = kStepDt;           // wall seconds before a plan counts as a miss
 };
 
 // Throws EmbodiedConfigError. Unknown keys are refused (a typo must not silently mean default).
@@ -99,10 +101,12 @@ struct EmbodiedCell {
   // suites from before the option keep their keys' results (absent means lowest energy).
   std::string selection = "lowest_energy";
   double consistency_weight = 1.0;
-  double progress_weight = 1.0;       // written only under "progress", for the same reason
-  double safety_margin = 0.1;         // written only under "safe", for the same reason
-  std::string precision = "float32";  // written only when "bf16", for the same reason
-  std::string frame = "world";        // written only when "goal", for the same reason
+  double progress_weight = 1.0;        // written only under "progress", for the same reason
+  double safety_margin = 0.1;          // written only under "safe", for the same reason
+  std::string precision = "float32";   // written only when "bf16", for the same reason
+  std::string frame = "world";         // written only when "goal", for the same reason
+  std::string arrival = "model";       // written only when "through", for the same reason
+  double stall_progress_weight = 0.0;  // written only when > 0, for the same reason
   std::string checkpoint_sha256;
 };
 

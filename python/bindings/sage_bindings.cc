@@ -38,12 +38,15 @@ class PythonSagePlanner {
  public:
   PythonSagePlanner(const std::string& checkpoint, int samples, int stride, double lambda,
                     bool guided, const std::string& selection, int threads,
-                    const std::string& frame) {
+                    const std::string& frame, const std::string& arrival) {
     if (const std::string problem = SelectionRuleProblem(selection); !problem.empty()) {
       throw InputError("selection: " + problem);
     }
     if (const std::string problem = FrameProblem(frame); !problem.empty()) {
       throw InputError("frame: " + problem);
+    }
+    if (const std::string problem = ArrivalProblem(arrival); !problem.empty()) {
+      throw InputError("arrival: " + problem);
     }
     if (samples < 1 || samples > kMaxPlanSamples) {
       throw InputError("samples: must be in [1, " + std::to_string(kMaxPlanSamples) + "]");
@@ -62,6 +65,7 @@ class PythonSagePlanner {
     config.guided = guided;
     config.selection = selection;
     config.frame = frame;
+    config.arrival = arrival;
     py::gil_scoped_release release;
     planner_ = std::make_unique<SagePlanner>(config);
   }
@@ -131,11 +135,12 @@ plan(observation, seed) returns {"samples" [S, N_r, 12, 2], "entity_samples" [S,
 the planner, planner(observation, seed), returns the plan alone, so it serves as the planner of
 run_episode or the policy of Env. The GIL is released while it samples.)")
       .def(py::init<const std::string&, int, int, double, bool, const std::string&, int,
-                    const std::string&>(),
+                    const std::string&, const std::string&>(),
            py::arg("checkpoint"), py::kw_only(), py::arg("samples") = 20, py::arg("stride") = 10,
            py::arg("guidance_lambda") = 0.05, py::arg("guided") = true,
            py::arg("selection") = "lowest_energy", py::arg("threads") = 1,
-           py::arg("frame") = SagePlannerConfig().frame)
+           py::arg("frame") = SagePlannerConfig().frame,
+           py::arg("arrival") = SagePlannerConfig().arrival)
       .def("plan", &PythonSagePlanner::Plan, py::arg("observation"), py::arg("seed") = 0)
       .def(
           "__call__",

@@ -12,7 +12,10 @@
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/sampler.h"
 #include "sage_core/model/scene_batch.h"
+#include "sage_core/planners/robot_stall.h"
 #include "world/roles.h"
+#include "world/route.h"
+#include "world/scenario_routes.h"
 
 namespace sage {
 namespace {
@@ -43,12 +46,19 @@ void ValidateSelection(const SagePlannerConfig& config) {
       config.progress_weight > 1e6) {
     throw ModelError("SAGE planner: progress_weight: must be in [0, 1e6]");
   }
+  if (!std::isfinite(config.stall_progress_weight) || config.stall_progress_weight < 0.0 ||
+      config.stall_progress_weight > 1e6) {
+    throw ModelError("SAGE planner: stall_progress_weight: must be in [0, 1e6]");
+  }
   if (!std::isfinite(config.safety_margin) || config.safety_margin < -10.0 ||
       config.safety_margin > 10.0) {
     throw ModelError("SAGE planner: safety_margin: must be in [-10, 10] m");
   }
   if (const std::string problem = FrameProblem(config.frame); !problem.empty()) {
     throw ModelError("SAGE planner: frame: " + problem);
+  }
+  if (const std::string problem = ArrivalProblem(config.arrival); !problem.empty()) {
+    throw ModelError("SAGE planner: arrival: " + problem);
   }
 }
 
@@ -198,6 +208,23 @@ std::string FrameProblem(const std::string& frame) {
   return "unknown frame '" + frame + "' (known: world, goal)";
 }
 
+std::string ArrivalProblem(const std::string& arrival) {
+  if (arrival == "model" || arrival == "through") return "";
+  return "unknown arrival '" + arrival + "' (known: model, through)";
+}
+
+Observation WithGoalsHeldAhead(const Observation& observation, double lookahead) {
+  Observation out = observation;
+  for (RobotObservation& r : out.robots) {
+    if ((r.LocalOrFinalGoal() - r.goal).norm() > 1e-9) continue;  // mid-route: already ahead
+    const Eigen::Vector2d to_goal = r.goal - r.position;
+    const double distance = to_goal.norm();
+    if (distance >= lookahead || distance < 1e-6) continue;
+    r.local_goal = r.position + to_goal * (lookahead / distance);
+  }
+  return out;
+}
+
 nlohmann::json ToJson(const SagePlannerConfig& c) {
   const EnergyWeights& w = c.guidance.weights;
   nlohmann::json j = {{"checkpoint", c.checkpoint},
@@ -236,6 +263,8 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
   if (c.precision != GemmPrecision::kFloat32) j["precision"] = ToString(c.precision);
   if (c.sampler != ReverseUpdate::kSpec) j["sampler"] = ToString(c.sampler);
   if (c.frame != "world") j["frame"] = c.frame;
+  if (c.arrival != "model") j["arrival"] = c.arrival;
+  if (c.stall_progress_weight > 0.0) j["stall_progress_weight"] = c.stall_progress_weight;
   return j;
 }
 
@@ -267,6 +296,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.String("selection", c.selection);
   f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
   f.Double("progress_weight", c.progress_weight, 0.0, 1e6);
+  f.Double("stall_progress_weight", c.stall_progress_weight, 0.0, 1e6);
   f.Double("safety_margin", c.safety_margin, -10.0, 10.0);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
@@ -274,6 +304,10 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.String("frame", c.frame);
   if (const std::string problem = FrameProblem(c.frame); !problem.empty()) {
     f.Fail("frame", problem);
+  }
+  f.String("arrival", c.arrival);
+  if (const std::string problem = ArrivalProblem(c.arrival); !problem.empty()) {
+    f.Fail("arrival", problem);
   }
   std::string precision = ToString(c.precision);
   f.String("precision", precision);
@@ -319,13 +353,19 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const ModelConfig& mc = model_->config();
+  // The goals the model and J_goal see (SagePlannerConfig::arrival).
+  const Observation held =
+      config_.arrival == "through"
+          ? WithGoalsHeldAhead(observation, LocalGoalLookahead(kRouteCruiseSpeed))
+          : Observation{};
+  const Observation& conditioned = config_.arrival == "through" ? held : observation;
   // World axes, or one goal frame per robot (SagePlannerConfig::frame); the energy below is
   // computed in world axes either way.
-  const SceneBatch batch = BuildSceneBatch(observation, mc);
+  const SceneBatch batch = BuildSceneBatch(conditioned, mc);
   const std::vector<double> angles =
-      config_.frame == "goal" ? GoalFrameAngles(observation) : std::vector<double>{};
+      config_.frame == "goal" ? GoalFrameAngles(conditioned) : std::vector<double>{};
   const SceneBatch framed =
-      angles.empty() ? SceneBatch{} : BuildSceneBatch(observation, mc, angles);
+      angles.empty() ? SceneBatch{} : BuildSceneBatch(conditioned, mc, angles);
   const SceneBatch& sampled = angles.empty() ? batch : framed;
   const int64_t frames = std::max<int64_t>(1, static_cast<int64_t>(angles.size()));
   SamplerOptions options;
@@ -392,8 +432,16 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   const double weight = consistent ? config_.consistency_weight : config_.progress_weight;
   for (int64_t s = 0; s < S && (consistent || progress); ++s) {
     term[s] = consistent ? PlanDeviation(observation, plan.robot_samples[s])
-                         : PlanProgress(observation, plan.robot_samples[s]);
+                         : PlanProgress(conditioned, plan.robot_samples[s]);
     score[s] += weight * term[s];
+  }
+  bool stalled = false;
+  for (const RobotObservation& r : observation.robots) {
+    stalled = stalled || (config_.stall_progress_weight > 0.0 &&
+                          RobotStalled(r, StallTest{}, observation.profile.d_goal));
+  }
+  for (int64_t s = 0; s < S && stalled; ++s) {
+    score[s] += config_.stall_progress_weight * PlanProgress(conditioned, plan.robot_samples[s]);
   }
   int best = 0;
   int safe_count = 0;
@@ -436,6 +484,10 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
                   config_.guided ? "guided" : "unguided");
   }
   plan.choice = text;
+  if (stalled) {
+    std::snprintf(text, sizeof(text), ", a robot stalled: + %.3g P", config_.stall_progress_weight);
+    plan.choice += text;
+  }
   plan.timing.encoder_ms = out.encoder_ms;
   plan.timing.denoiser_ms = out.denoiser_ms;
   plan.timing.guidance_ms = out.guidance_ms + energy_ms;

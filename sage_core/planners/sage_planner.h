@@ -70,7 +70,31 @@ struct SagePlannerConfig {
   // controlled model's plans are twice as fast and kinematically cleaner heading +x as heading
   // -x (docs/EMBODIED.md), so "goal" gives every robot the frame it was checked in.
   std::string frame = "world";
+  // How a robot comes to its final goal. "model" (the paper's): the model is conditioned on the
+  // route's local goal, which is the final goal once less route than the lookahead remains, and
+  // arrives as its training data did. "through": the goal it is conditioned on (and J_goal's)
+  // stays the lookahead away, on the ray from the robot through its final goal, so the model
+  // keeps its cruise to the goal and the harness's goal check stops the robot there. The
+  // shipped controlled models slow to a crawl 0.6-1 m short and circle there until time runs
+  // out in a quarter of their failures (docs/EMBODIED.md).
+  std::string arrival = "model";
+  // Breaking the freeze (the freezing-robot problem of Trautman and Krause): while a robot has
+  // stalled short of its goal (robot_stall.h's test, the baselines' deadlock breaker: less than
+  // 1.5 m in the last 2.8 s), the plan is chosen with stall_progress_weight * P (P as under
+  // "progress", m) added to the rule's score. Where every sample meets someone, J prefers the
+  // ones that stand still; a robot in a doorway's stream then waits for a gap that never comes.
+  // 0 (the default): off.
+  double stall_progress_weight = 0.0;
 };
+
+// Empty for a known SagePlannerConfig::arrival, else "unknown arrival '<a>' (known: model,
+// through)".
+std::string ArrivalProblem(const std::string& arrival);
+
+// The observation SagePlannerConfig::arrival "through" conditions on: each robot whose local goal
+// is its final goal (or that has no local goal) and nearer than `lookahead` (m) gets as local
+// goal the point `lookahead` from it on the ray through that goal; the others are unchanged.
+Observation WithGoalsHeldAhead(const Observation& observation, double lookahead);
 
 // Empty for a known SagePlannerConfig::frame, else "unknown frame '<frame>' (known: world, goal)".
 std::string FrameProblem(const std::string& frame);

@@ -209,6 +209,24 @@ TEST(EmbodiedSuiteTest, GoalFrameReachesTheSageCellsOnlyWhenAsked) {
   }
 }
 
+TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
+  const std::string ok = kSageAndSocialForceSuite;
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"arrival": "stop"}})"),
+            "suite.json: sage.arrival: unknown arrival 'stop' (known: model, through)");
+  const std::vector<TableCell> plain =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  EXPECT_FALSE(plain[0].config.contains("arrival"));  // the model's arrival keeps the keys
+  const std::vector<TableCell> through = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"arrival": "through"}})", "suite.json"), "abc");
+  ASSERT_EQ(through.size(), 2u);
+  EXPECT_EQ(through[0].config["arrival"], "through");
+  EXPECT_FALSE(through[1].config.contains("arrival"));  // Social Force samples nothing
+  EXPECT_EQ(EmbodiedCellFromJson(through[0].config, "cell").arrival, "through");
+  nlohmann::json bad = through[0].config;
+  bad["arrival"] = 3;
+  EXPECT_THROW(EmbodiedCellFromJson(bad, "cell.json"), std::exception);
+}
+
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"precision": "fp8"}})"),

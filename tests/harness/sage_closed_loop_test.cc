@@ -1,12 +1,14 @@
 // SAGE itself in the closed loop: the shipped checkpoint of the main job drives a MuJoCo robot to
 // its goal 10 m away, and gets past a pedestrian who walks across its path without touching her.
 // The checkpoint before it reached the goal too but touched the walker in 6 of 8 seeds; the one
-// before that wandered near its start. In the goal frame it does the same heading north and west.
+// before that wandered near its start. In the goal frame it does the same heading north and west,
+// and the main job's planner (the goal-frame fine-tune, arriving through its goal) passes her too.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "harness/episode.h"
@@ -40,30 +42,43 @@ TEST(SageClosedLoopTest, ShippedCheckpointDrivesToItsGoal) {
 // does not avoid the robot): left alone, the robot at its 1 m/s would meet her there. Over eight
 // seeds SAGE must reach the goal without an at-fault contact in at least six (the shipped model:
 // seven, one contact), and keep more than 0.7 m from her centre in the median (contact is at
-// about 0.6 m: her 0.2 m radius and the robot's 0.39 m circle).
-TEST(SageClosedLoopTest, ShippedCheckpointPassesAPedestrianCrossingItsPath) {
-  SagePlannerConfig config;
-  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
-  SagePlanner sage(config);
+// about 0.6 m: her 0.2 m radius and the robot's 0.39 m circle). The scenario, 25 s:
+Scenario WalkerScenario() {
   Scenario s = testing::OpenScenario();
   s.duration = 25.0;
   s.entities.push_back(testing::CrossingPedestrian());
+  return s;
+}
+
+// `s` over seeds 1-8: at least six clean passes, and with `median_clearance` a median distance to
+// her centre above 0.7 m.
+void ExpectPassesTheWalker(SagePlanner& sage, Scenario s, const std::string& dir,
+                           bool median_clearance) {
   int clean = 0;
   std::vector<double> clearances;
   for (uint64_t seed = 1; seed <= 8; ++seed) {
     s.seed = seed;
-    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir("sage_walker"));
+    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir(dir));
     ASSERT_FALSE(r.failed) << r.failure;
     const RobotMetrics& m = r.robots[0];
     clean += m.success() ? 1 : 0;
     clearances.push_back(m.min_entity_distance);
-    RecordProperty("seed_" + std::to_string(seed), std::string(m.success() ? "success" : "fail") +
-                                                       " clearance " +
-                                                       std::to_string(m.min_entity_distance));
+    ::testing::Test::RecordProperty("seed_" + std::to_string(seed),
+                                    std::string(m.success() ? "success" : "fail") + " clearance " +
+                                        std::to_string(m.min_entity_distance));
   }
   EXPECT_GE(clean, 6);
   std::sort(clearances.begin(), clearances.end());
-  EXPECT_GT(0.5 * (clearances[3] + clearances[4]), 0.7);
+  if (median_clearance) {
+    EXPECT_GT(0.5 * (clearances[3] + clearances[4]), 0.7);
+  }
+}
+
+TEST(SageClosedLoopTest, ShippedCheckpointPassesAPedestrianCrossingItsPath) {
+  SagePlannerConfig config;
+  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
+  SagePlanner sage(config);
+  ExpectPassesTheWalker(sage, WalkerScenario(), "sage_walker", /*median_clearance=*/true);
 }
 
 // OpenScenario (and its walker) turned by `angle` about the origin.
@@ -109,18 +124,25 @@ TEST(SageClosedLoopTest, GoalFramePassesThePedestrianHeadingWest) {
   config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled.ckpt";
   config.frame = "goal";
   SagePlanner sage(config);
-  Scenario base = testing::OpenScenario();
-  base.duration = 25.0;
-  base.entities.push_back(testing::CrossingPedestrian());
-  Scenario s = Turned(base, M_PI);
-  int clean = 0;
-  for (uint64_t seed = 1; seed <= 8; ++seed) {
-    s.seed = seed;
-    const EpisodeResult r = RunEpisode(s, sage, {}, testing::TempDir("sage_walker_west"));
-    ASSERT_FALSE(r.failed) << r.failure;
-    clean += r.robots[0].success() ? 1 : 0;
-  }
-  EXPECT_GE(clean, 6);
+  ExpectPassesTheWalker(sage, Turned(WalkerScenario(), M_PI), "sage_walker_west",
+                        /*median_clearance=*/false);
+}
+
+// The main job's planner: the model fine-tuned in goal frames, sampling in the goal frame and
+// arriving through the goal (scripts/main_job.sh).
+SagePlannerConfig MainJobPlanner() {
+  SagePlannerConfig config;
+  config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled_goal_frame.ckpt";
+  config.frame = "goal";
+  config.arrival = "through";
+  return config;
+}
+
+// The walker test heading north with the main job's planner: at least six clean passes of eight.
+TEST(SageClosedLoopTest, MainJobPlannerPassesThePedestrianHeadingNorth) {
+  SagePlanner sage(MainJobPlanner());
+  ExpectPassesTheWalker(sage, Turned(WalkerScenario(), M_PI / 2), "sage_walker_north",
+                        /*median_clearance=*/true);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 #include "sage_core/model/synthetic_windows.h"
 #include "tests/model/model_test_util.h"
 #include "world/roles.h"
+#include "world/route.h"
+#include "world/scenario_routes.h"
 
 namespace sage {
 namespace {
@@ -230,6 +232,149 @@ TEST(SagePlannerTest, FrameIsReadRecordedAndCheckedWhenThePlannerIsMade) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("frame: unknown frame 'ego'"), std::string::npos);
   }
+}
+
+TEST(SagePlannerTest, GoalsHeldAheadMoveOnlyTheFinalGoalsNearerThanTheLookahead) {
+  Observation o;
+  RobotObservation near, far, mid_route, recorded, on_goal;
+  near.position = {1.0, 1.0};
+  near.goal = {1.0, 2.0};  // 1 m north, its route's last point: held 4.8 m north
+  near.local_goal = near.goal;
+  far.position = {0.0, 0.0};
+  far.goal = {9.0, 0.0};  // 9 m: beyond the lookahead, unchanged
+  far.local_goal = far.goal;
+  mid_route.position = {0.0, 0.0};
+  mid_route.goal = {1.0, 1.0};
+  mid_route.local_goal = Eigen::Vector2d(-1.0, 0.0);  // a route point, not the goal: unchanged
+  recorded.position = {2.0, 2.0};
+  recorded.goal = {5.0, 6.0};  // no route (recorded data): its final goal, 5 m away, held 8 m
+  on_goal.position = {3.0, 3.0};
+  on_goal.goal = {3.0, 3.0};  // standing on it: no direction, unchanged
+  o.robots = {near, far, mid_route, recorded, on_goal};
+  const Observation held = WithGoalsHeldAhead(o, 8.0);
+  ASSERT_EQ(held.robots.size(), 5u);
+  EXPECT_TRUE(held.robots[0].local_goal->isApprox(Eigen::Vector2d(1.0, 9.0), 1e-12));
+  EXPECT_TRUE(held.robots[0].goal.isApprox(near.goal));  // the goal check's goal is kept
+  EXPECT_TRUE(held.robots[1].local_goal->isApprox(Eigen::Vector2d(9.0, 0.0), 1e-12));
+  EXPECT_TRUE(held.robots[2].local_goal->isApprox(Eigen::Vector2d(-1.0, 0.0), 1e-12));
+  EXPECT_TRUE(held.robots[3].local_goal->isApprox(Eigen::Vector2d(6.8, 8.4), 1e-12));
+  EXPECT_FALSE(held.robots[4].local_goal.has_value());
+}
+
+TEST(SagePlannerTest, ArrivalThroughConditionsTheModelOnTheHeldGoal) {
+  // A robot 1 m from its final goal: "through" plans as "model" would for the goal held ahead,
+  // sample for sample, and differently from the goal itself.
+  Observation o = MakeSyntheticObservation(/*robots=*/1, /*entities=*/3, /*seed=*/4);
+  RobotObservation& r = o.robots[0];
+  r.goal = r.position + Eigen::Vector2d(0.6, 0.8);
+  r.local_goal = r.goal;
+  SagePlannerConfig config;
+  config.num_samples = 4;
+  config.stride = 25;
+  ModelConfig local = SmallConfig();
+  local.encoder.goal_input = "local";  // as the shipped simulation models
+  torch::manual_seed(41);
+  SagePlanner model(config, SageModel(local));
+  config.arrival = "through";
+  torch::manual_seed(41);
+  SagePlanner through(config, SageModel(local));
+  const PlanSet a = through.Plan(o, 9);
+  const PlanSet b = model.Plan(WithGoalsHeldAhead(o, LocalGoalLookahead(kRouteCruiseSpeed)), 9);
+  EXPECT_EQ(a.robot_samples, b.robot_samples);
+  EXPECT_EQ(a.sample_energy, b.sample_energy);
+  EXPECT_NE(a.robot_samples, model.Plan(o, 9).robot_samples);
+  EXPECT_EQ(ToJson(through.config()).at("arrival"), "through");
+  EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("arrival"));
+  try {
+    SagePlannerConfigFromJson({{"arrival", "stop"}}, "planner.json");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "planner.json: arrival: unknown arrival 'stop' (known: model, through)");
+  }
+}
+
+// A robot cruising at 0.9 m/s, 1 m short of its final goal, alone: the main job's model slows
+// for the goal it sees; held ahead, the goal keeps it near its cruise.
+TEST(SagePlannerTest, ArrivalThroughKeepsTheShippedModelAtCruiseNearItsGoal) {
+  Observation o;
+  RobotObservation r;
+  for (int i = 0; i < kObsSteps; ++i) {
+    r.history[i] = Eigen::Vector2d(-0.36 * (kObsSteps - 1 - i), 0.0);
+    r.valid[i] = true;
+  }
+  r.position = r.history.back();
+  r.velocity = Eigen::Vector2d(0.9, 0.0);
+  r.goal = Eigen::Vector2d(1.0, 0.0);
+  r.local_goal = r.goal;
+  o.robots = {r};
+  const auto mean_speed = [&](const std::string& arrival) {
+    SagePlannerConfig config;
+    config.checkpoint = SAGE_SOURCE_DIR "/checkpoints/sage_sim_controlled_goal_frame.ckpt";
+    config.frame = "goal";
+    config.arrival = arrival;
+    SagePlanner planner(config);
+    double sum = 0.0;
+    int n = 0;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const PlanSet plan = planner.Plan(o, seed);
+      for (int t = 0; t < kSafetySteps; ++t, ++n) sum += plan.chosen[0][t].norm();
+    }
+    return sum / n;
+  };
+  const double model = mean_speed("model"), through = mean_speed("through");
+  RecordProperty("mean_speed_model", std::to_string(model));
+  RecordProperty("mean_speed_through", std::to_string(through));
+  EXPECT_GT(through, model + 0.2) << "model " << model << " m/s, through " << through << " m/s";
+  EXPECT_GT(through, 0.7);
+}
+
+// Progress P of a robot's sample toward `goal`, as SagePlannerConfig::selection "progress" has it.
+double Progress(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                const VelocitySequence& v) {
+  double sum = 0.0;
+  Eigen::Vector2d p = start;
+  for (int t = 0; t < kPredSteps; ++t) {
+    p += kStepDt * v[t];
+    sum += (p - goal).norm() - (start - goal).norm();
+  }
+  return sum / kPredSteps;
+}
+
+TEST(SagePlannerTest, StallProgressWeightChoosesTheSampleThatGetsAStalledRobotGoing) {
+  Observation o = MakeSyntheticObservation(/*robots=*/1, /*entities=*/3, /*seed=*/5);
+  RobotObservation& r = o.robots[0];
+  r.goal = r.position + Eigen::Vector2d(8.0, 0.0);
+  r.local_goal = r.position + Eigen::Vector2d(4.0, 0.0);
+  for (int i = 0; i < kObsSteps; ++i) r.valid[i] = true;
+  // Moving: 0.36 m per step, 2.5 m over the 2.8 s of the stall test: the rule's choice.
+  for (int i = 0; i < kObsSteps; ++i) {
+    r.history[i] = r.position - Eigen::Vector2d(0.36 * (kObsSteps - 1 - i), 0.0);
+  }
+  SagePlannerConfig config;
+  config.num_samples = 8;
+  config.stride = 25;
+  const PlanSet plain = SmallPlanner(config).Plan(o, 2);
+  config.stall_progress_weight = 1e6;  // P decides
+  const PlanSet moving = SmallPlanner(config).Plan(o, 2);
+  EXPECT_EQ(moving.chosen_sample, plain.chosen_sample);
+  EXPECT_EQ(moving.choice, plain.choice);
+  // Standing still for 2.8 s, 8 m short: the sample that closes most on the local goal.
+  r.history.fill(r.position);
+  const PlanSet stalled = SmallPlanner(config).Plan(o, 2);
+  int most = 0;
+  for (int s = 1; s < 8; ++s) {
+    if (Progress(r.position, *r.local_goal, stalled.robot_samples[s][0]) <
+        Progress(r.position, *r.local_goal, stalled.robot_samples[most][0])) {
+      most = s;
+    }
+  }
+  EXPECT_EQ(stalled.chosen_sample, most);
+  EXPECT_NE(stalled.choice.find("a robot stalled: + 1e+06 P"), std::string::npos) << stalled.choice;
+  EXPECT_EQ(ToJson(config).at("stall_progress_weight"), 1e6);
+  EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("stall_progress_weight"));
+  config.stall_progress_weight = -1.0;
+  EXPECT_THROW(SmallPlanner(config), ModelError);
 }
 
 TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {

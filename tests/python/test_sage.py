@@ -67,3 +67,5 @@ def test_bad_observations_and_checkpoints_raise_input_error(tmp_path, planner):
         SagePlanner(str(bad), samples=0)
     with pytest.raises(sh.InputError, match=r"^frame: unknown frame 'ego' \(known: world, goal\)"):
         SagePlanner(str(bad), frame="ego")
+    with pytest.raises(sh.InputError, match=r"^arrival: unknown arrival 'stop' \(known: model, through\)"):
+        SagePlanner(str(bad), arrival="stop")
