@@ -6,17 +6,14 @@
 #
 #   scripts/embodied_videos.sh [checkpoint] [build dir]
 #
-# Defaults: checkpoints/sage_sim_controlled.ckpt (runs/train_sim/model.ckpt while it is not
-# shipped) and build/. Set STILL_AT=<seconds> to choose the still's time (default 6 s) and
-# THREADS=<n> for the planner's CPU threads (default 1), FRAME=world|goal for the frame SAGE
-# samples in (default goal, as the main job: docs/EMBODIED.md, "The frame the model samples in").
+# Defaults: checkpoints/sage_sim_controlled_goal_frame.ckpt (the main job's) and build/. Set
+# STILL_AT=<seconds> to choose the still's time (default 6 s) and THREADS=<n> for the planner's
+# CPU threads (default 1); FRAME=world|goal, ARRIVAL=model|through and STRIDE=<n> plan as the main
+# job does by default (goal, through, 20: docs/EMBODIED.md, "The main job's planner in the suite").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-checkpoint="${1:-checkpoints/sage_sim_controlled.ckpt}"
-if [[ ! -f "$checkpoint" && -z "${1:-}" && -f runs/train_sim/model.ckpt ]]; then
-  checkpoint=runs/train_sim/model.ckpt
-fi
+checkpoint="${1:-checkpoints/sage_sim_controlled_goal_frame.ckpt}"
 build="${2:-build}"
 run="$build/tools/sage_run"
 [[ -f "$checkpoint" ]] || { echo "embodied_videos.sh: $checkpoint: no such checkpoint" >&2; exit 2; }
@@ -27,6 +24,10 @@ still_at="${STILL_AT:-6}"
 threads="${THREADS:-1}"
 sample_frame="${FRAME:-goal}"
 [[ "$sample_frame" == world || "$sample_frame" == goal ]] || { echo "embodied_videos.sh: FRAME: '$sample_frame' is not world or goal" >&2; exit 2; }
+arrival="${ARRIVAL:-through}"
+[[ "$arrival" == model || "$arrival" == through ]] || { echo "embodied_videos.sh: ARRIVAL: '$arrival' is not model or through" >&2; exit 2; }
+stride="${STRIDE:-20}"
+[[ "$stride" =~ ^[1-9][0-9]*$ ]] || { echo "embodied_videos.sh: STRIDE: '$stride' is not a positive integer" >&2; exit 2; }
 still_frame=$(printf 'frame_%06d.png' $((still_at * fps)))
 out_root=runs/embodied_videos
 mkdir -p "$out_root" docs/embodied
@@ -39,7 +40,8 @@ for name in "${cases[@]}"; do
   [[ "$name" == sdd_replay ]] && entities=replay
   echo "== $name"
   "$run" --scenario "$scenario" --planner sage --checkpoint "$checkpoint" --out "$out" \
-    --entities "$entities" --threads "$threads" --frame "$sample_frame" --record --show-unguided \
+    --entities "$entities" --threads "$threads" --frame "$sample_frame" --arrival "$arrival" --stride "$stride" \
+    --record --show-unguided \
     --fps "$fps" --width 640 --height 480 --png-every $((still_at * fps)) || {
     rc=$?
     # 3: the episode ran and failed (recorded); anything else is an error.

@@ -10,11 +10,13 @@ out="${SAGE_MAIN_OUT:-runs/main}"
 # along +x (the model was fine-tuned in those frames); in the world frame the controlled model
 # drives at its trained speed only heading about east (docs/EMBODIED.md, "The frame the model
 # samples in"). --arrival through: the goal the model sees stays a lookahead ahead, through the
-# final goal, so that the robot does not crawl to a stop short of it ("Arrival").
+# final goal, so that the robot does not crawl to a stop short of it ("Arrival"). --stride 20:
+# 5 reverse steps instead of the paper's 10, half the plan's time at the suite's success
+# (docs/PERFORMANCE.md, "The main job's reverse steps").
 build/tools/sage_run \
   --scenario scenarios/crossing.json \
   --planner sage --checkpoint checkpoints/sage_sim_controlled_goal_frame.ckpt \
-  --frame goal --arrival through \
+  --frame goal --arrival through --stride 20 \
   --out "$out" \
   --record --progress --threads 1  # one thread: planning is small tensors, and a second thread
                                    # spinning against a busy core made a plan 10x slower here

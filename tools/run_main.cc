@@ -147,6 +147,9 @@ int main(int argc, char** argv) {
                  "goal distance added to the selection's score (0: off)")
       ->check(sage::NonNegativeFinite())
       ->capture_default_str();
+  app.add_flag("--passage-give-way", sage_options.passage_give_way,
+               "SAGE: a robot giving way to a teammate in a one-lane passage is conditioned on "
+               "its give-way point (the baselines' rule)");
   app.add_option("--w-obs", sage_options.guidance.weights.w_obs,
                  "SAGE weight of the static-obstacle energy J_obs")
       ->capture_default_str();

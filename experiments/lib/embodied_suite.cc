@@ -232,6 +232,7 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     s.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
     s.Double("progress_weight", c.progress_weight, 0.0, 1e6);
     s.Double("stall_progress_weight", c.stall_progress_weight, 0.0, 1e6);
+    s.Bool("passage_give_way", c.passage_give_way);
     s.Double("safety_margin", c.safety_margin, -10.0, 10.0);
     s.String("precision", c.precision);
     if (const std::string problem = GemmPrecisionProblem(c.precision); !problem.empty()) {
@@ -317,6 +318,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
             cell.consistency_weight = config.consistency_weight;
             cell.progress_weight = config.progress_weight;
             cell.stall_progress_weight = config.stall_progress_weight;
+            cell.passage_give_way = config.passage_give_way;
             cell.safety_margin = config.safety_margin;
             cell.precision = config.precision;
             cell.frame = config.frame;
@@ -362,6 +364,7 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
     if (cell.frame != "world") j["frame"] = cell.frame;
     if (cell.arrival != "model") j["arrival"] = cell.arrival;
     if (cell.stall_progress_weight > 0.0) j["stall_progress_weight"] = cell.stall_progress_weight;
+    if (cell.passage_give_way) j["passage_give_way"] = true;
     j["checkpoint_sha256"] = cell.checkpoint_sha256;
   }
   return j;
@@ -399,6 +402,7 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
       f.Double("consistency_weight", cell.consistency_weight, 0.0, 1e6);
       f.Double("progress_weight", cell.progress_weight, 0.0, 1e6);
       f.Double("stall_progress_weight", cell.stall_progress_weight, 0.0, 1e6);
+      f.Bool("passage_give_way", cell.passage_give_way);
       f.Double("safety_margin", cell.safety_margin, -10.0, 10.0);
       f.String("precision", cell.precision);
       if (const std::string problem = GemmPrecisionProblem(cell.precision); !problem.empty()) {
@@ -487,6 +491,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
     options.sage.consistency_weight = c.consistency_weight;
     options.sage.progress_weight = c.progress_weight;
     options.sage.stall_progress_weight = c.stall_progress_weight;
+    options.sage.passage_give_way = c.passage_give_way;
     options.sage.safety_margin = c.safety_margin;
     options.sage.precision = ParseGemmPrecision(c.precision, "cell " + cell.key);
     options.sage.frame = c.frame;

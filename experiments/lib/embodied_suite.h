@@ -64,6 +64,7 @@ struct EmbodiedSuiteConfig {
   std::string frame = "world";         // SagePlannerConfig::frame: "world" or "goal"
   std::string arrival = "model";       // SagePlannerConfig::arrival: "model" or "through"
   double stall_progress_weight = 0.0;  // SagePlannerConfig::stall_progress_weight
+  bool passage_give_way = false;       // SagePlannerConfig::passage_give_way
   double deadline = kStepDt;           // wall seconds before a plan counts as a miss
 };
 
@@ -107,6 +108,7 @@ struct EmbodiedCell {
   std::string frame = "world";         // written only when "goal", for the same reason
   std::string arrival = "model";       // written only when "through", for the same reason
   double stall_progress_weight = 0.0;  // written only when > 0, for the same reason
+  bool passage_give_way = false;       // written only when true, for the same reason
   std::string checkpoint_sha256;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "common/json_reader.h"
@@ -12,6 +13,7 @@
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/sampler.h"
 #include "sage_core/model/scene_batch.h"
+#include "sage_core/planners/one_lane_passage.h"
 #include "sage_core/planners/robot_stall.h"
 #include "world/roles.h"
 #include "world/route.h"
@@ -265,6 +267,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
   if (c.frame != "world") j["frame"] = c.frame;
   if (c.arrival != "model") j["arrival"] = c.arrival;
   if (c.stall_progress_weight > 0.0) j["stall_progress_weight"] = c.stall_progress_weight;
+  if (c.passage_give_way) j["passage_give_way"] = true;
   return j;
 }
 
@@ -297,6 +300,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.Double("consistency_weight", c.consistency_weight, 0.0, 1e6);
   f.Double("progress_weight", c.progress_weight, 0.0, 1e6);
   f.Double("stall_progress_weight", c.stall_progress_weight, 0.0, 1e6);
+  f.Bool("passage_give_way", c.passage_give_way);
   f.Double("safety_margin", c.safety_margin, -10.0, 10.0);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);
@@ -353,12 +357,23 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const ModelConfig& mc = model_->config();
-  // The goals the model and J_goal see (SagePlannerConfig::arrival).
-  const Observation held =
-      config_.arrival == "through"
-          ? WithGoalsHeldAhead(observation, LocalGoalLookahead(kRouteCruiseSpeed))
-          : Observation{};
-  const Observation& conditioned = config_.arrival == "through" ? held : observation;
+  // The goals the model and J_goal see (SagePlannerConfig::passage_give_way, arrival).
+  const bool regoal = config_.passage_give_way || config_.arrival == "through";
+  Observation held;
+  if (regoal) {
+    held = observation;
+    if (config_.passage_give_way) {
+      const std::vector<std::optional<Eigen::Vector2d>> give_way =
+          PassageGiveWayPoints(observation, OneLanePassageRule{});
+      for (size_t r = 0; r < held.robots.size(); ++r) {
+        if (give_way[r]) held.robots[r].local_goal = *give_way[r];
+      }
+    }
+    if (config_.arrival == "through") {
+      held = WithGoalsHeldAhead(held, LocalGoalLookahead(kRouteCruiseSpeed));
+    }
+  }
+  const Observation& conditioned = regoal ? held : observation;
   // World axes, or one goal frame per robot (SagePlannerConfig::frame); the energy below is
   // computed in world axes either way.
   const SceneBatch batch = BuildSceneBatch(conditioned, mc);

@@ -85,6 +85,12 @@ struct SagePlannerConfig {
   // ones that stand still; a robot in a doorway's stream then waits for a gap that never comes.
   // 0 (the default): off.
   double stall_progress_weight = 0.0;
+  // Turns in one-lane passages (one_lane_passage.h, the rule Social Force and ORCA keep): a robot
+  // that gives way to a teammate coming the other way through a door or a gap is conditioned on
+  // its give-way point instead of its local goal (and J_goal pulls it there), so that it waits
+  // short of the mouth as the model arrives at a goal. Off by default: the paper's planner has no
+  // such rule, and its joint samples alone let two robots meet face to face in a 1.6 m gap.
+  bool passage_give_way = false;
 };
 
 // Empty for a known SagePlannerConfig::arrival, else "unknown arrival '<a>' (known: model,

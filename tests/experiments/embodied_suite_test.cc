@@ -225,6 +225,22 @@ TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
   nlohmann::json bad = through[0].config;
   bad["arrival"] = 3;
   EXPECT_THROW(EmbodiedCellFromJson(bad, "cell.json"), std::exception);
+  // The stall weight and the passage rule likewise.
+  EXPECT_FALSE(plain[0].config.contains("stall_progress_weight"));
+  EXPECT_FALSE(plain[0].config.contains("passage_give_way"));
+  const std::vector<TableCell> both =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(
+                        ok + R"(, "sage": {"stall_progress_weight": 5, "passage_give_way": true}})",
+                        "suite.json"),
+                    "abc");
+  EXPECT_EQ(both[0].config["stall_progress_weight"], 5.0);
+  EXPECT_EQ(both[0].config["passage_give_way"], true);
+  const EmbodiedCell cell = EmbodiedCellFromJson(both[0].config, "cell");
+  EXPECT_DOUBLE_EQ(cell.stall_progress_weight, 5.0);
+  EXPECT_TRUE(cell.passage_give_way);
+  EXPECT_EQ(ConfigError(ok + R"(, "sage": {"stall_progress_weight": -1}})")
+                .rfind("suite.json: sage.stall_progress_weight: ", 0),
+            0u);
 }
 
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {

@@ -12,7 +12,9 @@
 #include "sage_core/guidance/energy_context.h"
 #include "sage_core/model/model_error.h"
 #include "sage_core/model/synthetic_windows.h"
+#include "sage_core/planners/one_lane_passage.h"
 #include "tests/model/model_test_util.h"
+#include "tests/planners/standing_robot.h"
 #include "world/roles.h"
 #include "world/route.h"
 #include "world/scenario_routes.h"
@@ -292,6 +294,42 @@ TEST(SagePlannerTest, ArrivalThroughConditionsTheModelOnTheHeldGoal) {
     EXPECT_EQ(std::string(e.what()),
               "planner.json: arrival: unknown arrival 'stop' (known: model, through)");
   }
+}
+
+TEST(SagePlannerTest, PassageGiveWayConditionsTheRobotThatWaitsOnItsGiveWayPoint) {
+  // A wall across x = 0 with a 1.2 m door: robot 0, 2 m west of it, has the right of way over
+  // robot 1, 3 m east, coming the other way (one_lane_passage.h).
+  Observation o;
+  for (const double side : {-1.0, 1.0}) {
+    Obstacle wall;
+    wall.half_extents = {0.1, 2.7};
+    wall.center = {0.0, side * 3.3};
+    o.obstacles.push_back(wall);
+  }
+  o.robots = {StandingRobot({-2.0, 0.0}, {8.0, 0.0}), StandingRobot({3.0, 0.0}, {-8.0, 0.0})};
+  for (RobotObservation& r : o.robots) r.local_goal = r.position + 0.48 * (r.goal - r.position);
+  const auto give_way = PassageGiveWayPoints(o, OneLanePassageRule{});
+  ASSERT_FALSE(give_way[0]);
+  ASSERT_TRUE(give_way[1]);
+  Observation waiting = o;
+  waiting.robots[1].local_goal = *give_way[1];
+  ModelConfig local = SmallConfig();
+  local.encoder.goal_input = "local";
+  SagePlannerConfig config;
+  config.num_samples = 4;
+  config.stride = 25;
+  torch::manual_seed(41);
+  SagePlanner plain(config, SageModel(local));
+  config.passage_give_way = true;
+  torch::manual_seed(41);
+  SagePlanner turns(config, SageModel(local));
+  const PlanSet a = turns.Plan(o, 5), b = plain.Plan(waiting, 5);
+  EXPECT_EQ(a.robot_samples, b.robot_samples);
+  EXPECT_EQ(a.sample_energy, b.sample_energy);
+  EXPECT_NE(a.robot_samples, plain.Plan(o, 5).robot_samples);
+  EXPECT_EQ(ToJson(turns.config()).at("passage_give_way"), true);
+  EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("passage_give_way"));
+  EXPECT_TRUE(SagePlannerConfigFromJson({{"passage_give_way", true}}, "p.json").passage_give_way);
 }
 
 // A robot cruising at 0.9 m/s, 1 m short of its final goal, alone: the main job's model slows
