@@ -80,6 +80,18 @@ torch::Tensor WorldVelocities(const torch::Tensor& samples, const std::vector<do
   return (torch::cat(groups, 0).narrow(0, 0, count) * velocity_scale).contiguous();
 }
 
+// World-frame velocities [S, A, T, 2] with the rows of the robots told to stay where they are (the
+// goal where they stand: the harness's robots that are done) set to zero: such a robot does not
+// move, whatever the model sampled for it, so J and the plan see it standing, and a teammate's
+// sample that drives into it is not ranked as if it had moved out of the way.
+torch::Tensor Standing(const Observation& observation, torch::Tensor velocities) {
+  for (size_t j = 0; j < observation.robots.size(); ++j) {
+    const RobotObservation& r = observation.robots[j];
+    if ((r.goal - r.position).norm() < 1e-9) velocities.select(1, static_cast<int64_t>(j)).zero_();
+  }
+  return velocities;
+}
+
 // C of SagePlannerConfig::selection: how far sample `sample` takes the robots from the plans they
 // are executing, the mean over the horizon of the summed squared distances (m^2).
 double PlanDeviation(const Observation& observation, const JointSample& sample) {
@@ -401,8 +413,8 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   const int64_t S = config_.num_samples, R = batch.max_robots;
   const int num_robots = batch.num_robots[0];
   const std::vector<int>& perceived = batch.perceived[0];
-  const torch::Tensor world_velocities =
-      WorldVelocities(out.samples, angles, mc.norm.velocity_scale, S);  // [S, A, T, 2] m/s
+  const torch::Tensor world_velocities = Standing(
+      observation, WorldVelocities(out.samples, angles, mc.norm.velocity_scale, S));  // m/s
   const torch::Tensor velocities = world_velocities.to(torch::kCPU).contiguous();
   std::vector<VelocitySequence> extrapolated(observation.entities.size());
   std::vector<int> slot_of_entity(observation.entities.size(), -1);
@@ -513,7 +525,9 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
     unguided.compute_energy = false;
     const SampleOutput u = SampleScenes(model_, sampled, unguided, effective_seed);
     const torch::Tensor uv =
-        WorldVelocities(u.samples, angles, mc.norm.velocity_scale, S).to(torch::kCPU).contiguous();
+        Standing(observation, WorldVelocities(u.samples, angles, mc.norm.velocity_scale, S))
+            .to(torch::kCPU)
+            .contiguous();
     for (int64_t s = 0; s < S; ++s)
       plan.unguided_robot_samples.push_back(Decode(uv[s], 0, num_robots));
   }

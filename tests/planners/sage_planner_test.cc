@@ -296,6 +296,32 @@ TEST(SagePlannerTest, ArrivalThroughConditionsTheModelOnTheHeldGoal) {
   }
 }
 
+TEST(SagePlannerTest, ARobotWhoseGoalIsWhereItStandsIsPlannedStanding) {
+  // The harness observes a robot that is done with its goal where it stands: it will not move,
+  // so neither its samples nor J may have it moving; its teammates' samples are the model's.
+  Observation o = MakeSyntheticObservation(/*robots=*/3, /*entities=*/2, /*seed=*/8);
+  o.robots[1].goal = o.robots[1].position;
+  o.robots[1].local_goal = o.robots[1].position;
+  for (const char* frame : {"world", "goal"}) {
+    SCOPED_TRACE(frame);
+    SagePlannerConfig config;
+    config.num_samples = 6;
+    config.stride = 25;
+    config.compute_unguided = true;
+    config.frame = frame;
+    const PlanSet plan = SmallPlanner(config).Plan(o, 4);
+    double others = 0.0;
+    for (size_t s = 0; s < plan.robot_samples.size(); ++s) {
+      for (int t = 0; t < kPredSteps; ++t) {
+        EXPECT_EQ(plan.robot_samples[s][1][t], Eigen::Vector2d::Zero());
+        EXPECT_EQ(plan.unguided_robot_samples[s][1][t], Eigen::Vector2d::Zero());
+        others += plan.robot_samples[s][0][t].norm() + plan.robot_samples[s][2][t].norm();
+      }
+    }
+    EXPECT_GT(others, 1.0);
+  }
+}
+
 TEST(SagePlannerTest, PassageGiveWayConditionsTheRobotThatWaitsOnItsGiveWayPoint) {
   // A wall across x = 0 with a 1.2 m door: robot 0, 2 m west of it, has the right of way over
   // robot 1, 3 m east, coming the other way (one_lane_passage.h).
