@@ -92,6 +92,25 @@ torch::Tensor Standing(const Observation& observation, torch::Tensor velocities)
   return velocities;
 }
 
+// The observation with the goals the model and J_goal see (SagePlannerConfig::passage_give_way,
+// arrival), or nullopt where they are the observation's own.
+std::optional<Observation> ConditionedGoals(const Observation& observation,
+                                            const SagePlannerConfig& config) {
+  if (!config.passage_give_way && config.arrival != "through") return std::nullopt;
+  Observation out = observation;
+  if (config.passage_give_way) {
+    const std::vector<std::optional<Eigen::Vector2d>> give_way =
+        PassageGiveWayPoints(observation, OneLanePassageRule{});
+    for (size_t r = 0; r < out.robots.size(); ++r) {
+      if (give_way[r]) out.robots[r].local_goal = *give_way[r];
+    }
+  }
+  if (config.arrival == "through") {
+    out = WithGoalsHeldAhead(out, LocalGoalLookahead(kRouteCruiseSpeed));
+  }
+  return out;
+}
+
 // C of SagePlannerConfig::selection: how far sample `sample` takes the robots from the plans they
 // are executing, the mean over the horizon of the summed squared distances (m^2).
 double PlanDeviation(const Observation& observation, const JointSample& sample) {
@@ -369,23 +388,8 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const ModelConfig& mc = model_->config();
-  // The goals the model and J_goal see (SagePlannerConfig::passage_give_way, arrival).
-  const bool regoal = config_.passage_give_way || config_.arrival == "through";
-  Observation held;
-  if (regoal) {
-    held = observation;
-    if (config_.passage_give_way) {
-      const std::vector<std::optional<Eigen::Vector2d>> give_way =
-          PassageGiveWayPoints(observation, OneLanePassageRule{});
-      for (size_t r = 0; r < held.robots.size(); ++r) {
-        if (give_way[r]) held.robots[r].local_goal = *give_way[r];
-      }
-    }
-    if (config_.arrival == "through") {
-      held = WithGoalsHeldAhead(held, LocalGoalLookahead(kRouteCruiseSpeed));
-    }
-  }
-  const Observation& conditioned = regoal ? held : observation;
+  const std::optional<Observation> regoaled = ConditionedGoals(observation, config_);
+  const Observation& conditioned = regoaled ? *regoaled : observation;
   // World axes, or one goal frame per robot (SagePlannerConfig::frame); the energy below is
   // computed in world axes either way.
   const SceneBatch batch = BuildSceneBatch(conditioned, mc);
@@ -462,11 +466,12 @@ PlanSet SagePlanner::Plan(const Observation& observation, uint64_t seed) {
                          : PlanProgress(conditioned, plan.robot_samples[s]);
     score[s] += weight * term[s];
   }
-  bool stalled = false;
-  for (const RobotObservation& r : observation.robots) {
-    stalled = stalled || (config_.stall_progress_weight > 0.0 &&
-                          RobotStalled(r, StallTest{}, observation.profile.d_goal));
-  }
+  const bool stalled =
+      config_.stall_progress_weight > 0.0 &&
+      std::any_of(observation.robots.begin(), observation.robots.end(),
+                  [&](const RobotObservation& r) {
+                    return RobotStalled(r, StallTest{}, observation.profile.d_goal);
+                  });
   for (int64_t s = 0; s < S && stalled; ++s) {
     score[s] += config_.stall_progress_weight * PlanProgress(conditioned, plan.robot_samples[s]);
   }

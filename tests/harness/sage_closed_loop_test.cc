@@ -42,7 +42,9 @@ TEST(SageClosedLoopTest, ShippedCheckpointDrivesToItsGoal) {
 // does not avoid the robot): left alone, the robot at its 1 m/s would meet her there. Over eight
 // seeds SAGE must reach the goal without an at-fault contact in at least six (the shipped model:
 // seven, one contact), and keep more than 0.7 m from her centre in the median (contact is at
-// about 0.6 m: her 0.2 m radius and the robot's 0.39 m circle). The scenario, 25 s:
+// about 0.6 m: her 0.2 m radius and the robot's 0.39 m circle).
+//
+// The walker's scenario: the open floor with her on it, 25 s.
 Scenario WalkerScenario() {
   Scenario s = testing::OpenScenario();
   s.duration = 25.0;

@@ -29,6 +29,14 @@ SagePlanner SmallPlanner(SagePlannerConfig config) {
   return SagePlanner(std::move(config), SageModel(SmallConfig()));
 }
 
+// SmallPlanner's model conditioned on the local goal, as the shipped simulation models are.
+SagePlanner LocalGoalPlanner(SagePlannerConfig config) {
+  ModelConfig local = SmallConfig();
+  local.encoder.goal_input = "local";
+  torch::manual_seed(41);
+  return SagePlanner(std::move(config), SageModel(local));
+}
+
 TEST(SagePlannerTest, ReturnsFinitePlansOfTheRightShapeAndChoosesLowestEnergy) {
   SagePlannerConfig config;
   config.compute_unguided = true;
@@ -273,13 +281,9 @@ TEST(SagePlannerTest, ArrivalThroughConditionsTheModelOnTheHeldGoal) {
   SagePlannerConfig config;
   config.num_samples = 4;
   config.stride = 25;
-  ModelConfig local = SmallConfig();
-  local.encoder.goal_input = "local";  // as the shipped simulation models
-  torch::manual_seed(41);
-  SagePlanner model(config, SageModel(local));
+  SagePlanner model = LocalGoalPlanner(config);
   config.arrival = "through";
-  torch::manual_seed(41);
-  SagePlanner through(config, SageModel(local));
+  SagePlanner through = LocalGoalPlanner(config);
   const PlanSet a = through.Plan(o, 9);
   const PlanSet b = model.Plan(WithGoalsHeldAhead(o, LocalGoalLookahead(kRouteCruiseSpeed)), 9);
   EXPECT_EQ(a.robot_samples, b.robot_samples);
@@ -339,16 +343,12 @@ TEST(SagePlannerTest, PassageGiveWayConditionsTheRobotThatWaitsOnItsGiveWayPoint
   ASSERT_TRUE(give_way[1]);
   Observation waiting = o;
   waiting.robots[1].local_goal = *give_way[1];
-  ModelConfig local = SmallConfig();
-  local.encoder.goal_input = "local";
   SagePlannerConfig config;
   config.num_samples = 4;
   config.stride = 25;
-  torch::manual_seed(41);
-  SagePlanner plain(config, SageModel(local));
+  SagePlanner plain = LocalGoalPlanner(config);
   config.passage_give_way = true;
-  torch::manual_seed(41);
-  SagePlanner turns(config, SageModel(local));
+  SagePlanner turns = LocalGoalPlanner(config);
   const PlanSet a = turns.Plan(o, 5), b = plain.Plan(waiting, 5);
   EXPECT_EQ(a.robot_samples, b.robot_samples);
   EXPECT_EQ(a.sample_energy, b.sample_energy);
