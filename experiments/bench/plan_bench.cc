@@ -36,6 +36,7 @@ void BM_Plan(benchmark::State& state) {
   SagePlannerConfig config;
   config.guided = state.range(2) != 0;
   config.precision = state.range(3) != 0 ? GemmPrecision::kBfloat16 : GemmPrecision::kFloat32;
+  config.guidance.autograd = state.range(4) != 0;  // the guidance gradient through autograd
   SagePlanner planner(config, SharedModel());
   const Observation o = MakeSyntheticObservation(robots, entities, 11);
   PlanTiming sum;
@@ -53,14 +54,20 @@ void BM_Plan(benchmark::State& state) {
   state.counters["denoiser_ms"] = sum.denoiser_ms / n;
   state.counters["guidance_ms"] = sum.guidance_ms / n;
   state.counters["plan_ms"] = sum.total_ms / n;
-  state.SetLabel(std::string(config.guided ? "guided" : "unguided") + " " +
+  state.SetLabel(std::string(config.guided ? "guided" : "unguided") +
+                 (config.guided && config.guidance.autograd ? " autograd" : "") + " " +
                  ToString(EffectiveGemmPrecision(config.precision)) +
                  " N_r=" + std::to_string(robots) + " N_e=" + std::to_string(entities));
 }
 BENCHMARK(BM_Plan)
-    ->ArgNames({"robots", "entities", "guided", "bf16"})
-    ->ArgsProduct({{1}, {8}, {1, 0}, {0, 1}})
-    ->ArgsProduct({{3, 20}, {50}, {1, 0}, {0, 1}})
+    ->ArgNames({"robots", "entities", "guided", "bf16", "autograd"})
+    ->ArgsProduct({{1}, {8}, {1, 0}, {0, 1}, {0}})
+    ->ArgsProduct({{3, 20}, {50}, {1, 0}, {0, 1}, {0}})
+    // The guided float32 plans again with the guidance gradient through autograd (before
+    // energy_gradient.h).
+    ->Args({1, 8, 1, 0, 1})
+    ->Args({3, 50, 1, 0, 1})
+    ->Args({20, 50, 1, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sage_core/guidance/energy_gradient.h"
+
 namespace sage {
 namespace {
 
@@ -52,10 +54,17 @@ GuidanceResult GuidedCorrection(const torch::Tensor& s_hat, double velocity_scal
     return result;
   }
 
-  // The gradient is taken on a detached leaf, so the caller's graph (if any) is
-  // untouched and the sampler may run under NoGradGuard.
   torch::Tensor grad_robot;
-  {
+  if (!config.autograd && s_hat.device().is_cpu()) {
+    torch::NoGradGuard no_grad;
+    const EnergyGradient hand =
+        ComputeEnergyGradient(context, s_hat.slice(1, 0, r) * velocity_scale,
+                              s_hat.slice(1, r, r + e) * velocity_scale, config.weights);
+    result.energy = hand.total;
+    grad_robot = hand.robot_grad * velocity_scale;  // d/d s_hat = d/d v * dv/d s_hat
+  } else {
+    // The gradient is taken on a detached leaf, so the caller's graph (if any) is
+    // untouched and the sampler may run under NoGradGuard.
     torch::AutoGradMode enable_grad(true);
     const torch::Tensor leaf = s_hat.detach().clone().requires_grad_(true);
     const EnergyTerms terms =

@@ -15,6 +15,10 @@ struct GuidanceConfig {
   double step_clip = 0.05;         // trajectory-wise L2 norm bound on lambda g
   double speed_cap_factor = 1.25;  // Pi_vel caps robot speeds at this times v_max
   EnergyWeights weights;
+  // The gradient through LibTorch's autograd instead of the hand-written one
+  // (energy_gradient.h), which equals it within rounding at a fraction of the cost; tensors off
+  // the CPU always take autograd.
+  bool autograd = false;
 };
 
 struct GuidanceResult {
@@ -24,8 +28,8 @@ struct GuidanceResult {
 
 // s_hat: [N, A, T, 2] clean estimate in normalised units (velocity / velocity_scale) with the
 // robots in agents [0, R) and entities in [R, R + E) as laid out by `context`. The gradient is
-// taken with respect to s_hat (normalised units) through autograd; the speed cap is applied in
-// m/s. Does not modify s_hat.
+// taken with respect to s_hat (normalised units), by hand or through autograd
+// (GuidanceConfig::autograd); the speed cap is applied in m/s. Does not modify s_hat.
 // Details: the gradient is of sum_rows J on a detached copy, under a local AutoGradMode(true), so
 // callers may (and the sampler does) hold a NoGradGuard; do not call under c10::InferenceMode.
 // Clip_grad and Clip_step scale each robot's [T, 2] block to the bound (norms in s_hat units);
