@@ -1,6 +1,7 @@
 # Tracking control of differential-drive robots: plain C++, Eigen and the world's vocabulary,
 # neither MuJoCo nor Torch.
 add_library(sage_controllers
+  collision_monitor.cc
   diff_drive.cc
   diff_drive_tracker.cc
   reference_trajectory.cc

@@ -96,6 +96,9 @@ class EpisodeRunner {
   void Finish(long steps, long total_steps);
   void UpdateDone(double t);
   bool AllDone() const;
+  // The collision monitor: this tick's bodies, then each driving robot's command through it.
+  void CollectMonitoredBodies();
+  void MonitorCommand(int robot, double t, TrackerCommand& command);
 
   const Scenario& scenario_;
   Planner& planner_;
@@ -116,6 +119,8 @@ class EpisodeRunner {
   std::unique_ptr<EntityDriver> entities_;
   std::unique_ptr<Observer> observer_;
   std::vector<DiffDriveTracker> trackers_;
+  std::optional<CollisionMonitor> collision_monitor_;
+  std::vector<MonitoredBody> monitored_;  // this tick's entities and robots, for the monitor
   std::unique_ptr<ViolationMonitor> monitor_;
   std::unique_ptr<EpisodeMetrics> metrics_;
   std::unique_ptr<EpisodeLog> log_;
@@ -157,6 +162,7 @@ void EpisodeRunner::Setup() {
     time_limits_.push_back(
         RobotTimeLimit(scenario_.time_limit, route.Length(), kRouteCruiseSpeed, duration_));
   }
+  if (config_.collision_monitor) collision_monitor_.emplace(*config_.collision_monitor, layout_);
   done_.assign(num_robots, DoneReason::kNotDone);
   at_fault_seen_.assign(num_robots, false);
   robot_radius_ = CircumscribedRadius(TraitsOf(Role::kRobot).length, TraitsOf(Role::kRobot).width);
@@ -250,11 +256,15 @@ void EpisodeRunner::ControlTick(double t) {
     next_replan_ += config_.replan_period;
   }
   UpdateDone(t);
+  if (collision_monitor_) CollectMonitoredBodies();
   for (size_t j = 0; j < tick_.robots.size(); ++j) {
     RobotTickState& r = tick_.robots[j];
     // A robot that is done brakes within its acceleration limits and stands.
-    const TrackerCommand command =
-        done_[j] == DoneReason::kNotDone ? trackers_[j].Compute(r.pose, t) : trackers_[j].Stop(t);
+    const bool driving = done_[j] == DoneReason::kNotDone;
+    TrackerCommand command = driving ? trackers_[j].Compute(r.pose, t) : trackers_[j].Stop(t);
+    r.speed_scale = 1.0;
+    r.slowed_for_wall = false;
+    if (collision_monitor_ && driving) MonitorCommand(static_cast<int>(j), t, command);
     r.command = command;
     scene_->SetWheelTargets(static_cast<int>(j), command.wheels);
   }
@@ -276,6 +286,59 @@ void EpisodeRunner::ControlTick(double t) {
     frame.routes = &routes_;
     for (EpisodeHook* hook : hooks_) hook->OnTick(scene_->model(), scene_->data(), frame);
   }
+}
+
+// The robot's outline seen from above, as MuJoCo collides it with the world (its chassis and the
+// boxes about its tyres fill it).
+Eigen::Vector2d RobotHalfExtents() {
+  const RoleTraits& robot = TraitsOf(Role::kRobot);
+  return 0.5 * Eigen::Vector2d(robot.length, robot.width);
+}
+
+void EpisodeRunner::CollectMonitoredBodies() {
+  monitored_.clear();
+  for (const EntityState& e : entities_->states()) {
+    MonitoredBody body;
+    body.position = e.position;
+    body.velocity = e.velocity;
+    body.heading = e.heading;
+    // As MuJoCo collides them (mjcf/scene_builder.cc): a person as an upright cylinder as wide
+    // as its footprint, every other entity as its box.
+    if (e.role == Role::kPha) {
+      body.radius = 0.5 * e.geometry.y();
+    } else {
+      body.half_extents = 0.5 * e.geometry;
+    }
+    monitored_.push_back(body);
+  }
+  for (const RobotTickState& r : tick_.robots) {
+    MonitoredBody body;
+    body.position = r.pose.position;
+    body.velocity = r.velocity;
+    body.heading = r.pose.yaw;
+    body.half_extents = RobotHalfExtents();
+    body.yields = false;  // its own planner plans it; edging into it gains nothing
+    monitored_.push_back(body);
+  }
+}
+
+void EpisodeRunner::MonitorCommand(int robot, double t, TrackerCommand& command) {
+  // The robot's own circle is not an obstacle to it: it stands in the list after the entities.
+  const size_t self = entities_->states().size() + static_cast<size_t>(robot);
+  const MonitoredBody own = monitored_[self];
+  monitored_[self].position = Eigen::Vector2d::Constant(1e9);
+  monitored_[self].velocity.setZero();
+  const CollisionMonitorResult limit = collision_monitor_->Limit(
+      tick_.robots[robot].pose, RobotHalfExtents(), command.v, command.omega, monitored_);
+  monitored_[self] = own;
+  if (limit.scale >= 1.0 && limit.omega_scale >= 1.0) return;
+  command.v *= limit.scale;
+  command.omega *= limit.omega_scale;
+  command.wheels = WheelSpeedsFromBody(command.v, command.omega, trackers_[robot].params());
+  // The tracker's acceleration limit continues from what the wheels were told.
+  trackers_[robot].SetCurrentVelocity(t, command.v, command.omega);
+  tick_.robots[robot].speed_scale = limit.scale;
+  tick_.robots[robot].slowed_for_wall = limit.cause == CollisionMonitorResult::Cause::kWall;
 }
 
 void EpisodeRunner::UpdateDone(double t) {

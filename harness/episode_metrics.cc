@@ -75,6 +75,8 @@ void EpisodeMetrics::Tick(const TickSnapshot& tick) {
       m.time_to_goal = tick.time;
     }
     if (!r.reached && speed < kStallSpeed) m.stalled_time += tick_dt_;
+    if (r.speed_scale < 1.0) m.monitor_slowed_time += tick_dt_;
+    if (r.speed_scale < 1.0 && r.slowed_for_wall) m.monitor_wall_time += tick_dt_;
     m.final_goal_distance = r.goal_distance;
     a.speed_viol += speed > profile_.v_max;
     a.lateral_viol += std::abs(r.lateral) > profile_.v_lat_max;

@@ -64,7 +64,9 @@ struct RobotMetrics {
   double mean_acceleration = 0.0;  // |dv/dt| of the world velocity
   double max_acceleration = 0.0;
   double rms_jerk = 0.0;
-  double stalled_time = 0.0;  // s below kStallSpeed before reaching the goal
+  double stalled_time = 0.0;         // s below kStallSpeed before reaching the goal
+  double monitor_slowed_time = 0.0;  // s the collision monitor slowed it (before it was done)
+  double monitor_wall_time = 0.0;    // of which for a wall
   // Executed kinematic violation rates (fraction of control ticks), SPEC section 3 limits.
   double speed_violation_rate = 0.0;
   double lateral_violation_rate = 0.0;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/collision_monitor.h"
 #include "controllers/diff_drive_tracker.h"
 #include "harness/entity_driver.h"
 #include "harness/episode_metrics.h"
@@ -40,6 +41,9 @@ struct EpisodeConfig {
   // CrowdNav's ending: a robot is done at its first at-fault contact (it stops there). Off, it
   // drives on and its outcome is still a collision.
   bool end_on_collision = false;
+  // A velocity safety filter between the tracker and the wheels (controllers/collision_monitor.h):
+  // off by default, so that planners are measured as they plan.
+  std::optional<CollisionMonitorConfig> collision_monitor;
   double deadline = kStepDt;   // wall seconds a plan may take before it counts as a miss
   bool log_entities = true;    // entity states in every log.jsonl record
   int offscreen_width = 1280;  // offscreen buffer written into the MJCF (for recording)

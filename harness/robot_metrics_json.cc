@@ -83,6 +83,8 @@ nlohmann::ordered_json RobotMetricsJson(const RobotMetrics& m) {
       {"max_acceleration", m.max_acceleration},
       {"rms_jerk", m.rms_jerk},
       {"stalled_time", m.stalled_time},
+      {"monitor_slowed_time", m.monitor_slowed_time},
+      {"monitor_wall_time", m.monitor_wall_time},
       {"speed_violation_rate", m.speed_violation_rate},
       {"lateral_violation_rate", m.lateral_violation_rate},
       {"yaw_rate_violation_rate", m.yaw_rate_violation_rate},

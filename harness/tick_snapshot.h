@@ -23,6 +23,10 @@ struct RobotTickState {
   double goal_distance = 0.0;
   bool reached = false;    // within d_goal of the goal at some tick so far
   TrackerCommand command;  // what the controller asked for at this tick
+  // The collision monitor's factor on the tracker's forward speed (1: not slowed or no monitor);
+  // command.v is after it.
+  double speed_scale = 1.0;
+  bool slowed_for_wall = false;  // what it slowed for: a wall, else a body
 };
 
 // A robot touching something, with the deepest penetration seen since the previous tick.

@@ -237,6 +237,22 @@ int main(int argc, char** argv) {
   app.add_flag("--no-stop", no_stop, "run the full duration even when every robot is done");
   app.add_flag("--end-on-collision", config.end_on_collision,
                "a robot is done at its first at-fault contact (CrowdNav)");
+  bool collision_monitor = false;
+  sage::CollisionMonitorConfig monitor;
+  app.add_flag("--collision-monitor", collision_monitor,
+               "slow the robots' commands so that their own motion keeps a margin over a horizon "
+               "(controllers/collision_monitor.h)");
+  app.add_option("--monitor-horizon", monitor.horizon, "collision monitor look-ahead (s)")
+      ->capture_default_str();
+  app.add_option("--monitor-margin", monitor.margin, "collision monitor margin (m)")
+      ->capture_default_str();
+  bool monitor_static = false;
+  app.add_flag("--monitor-static", monitor_static,
+               "collision monitor: hold people and vehicles where they are instead of moving them "
+               "on at their velocities");
+  app.add_option("--monitor-creep", monitor.creep_speed,
+                 "collision monitor: never slow below this speed (m/s, at most 0.1)")
+      ->capture_default_str();
   app.add_flag("--progress", config.progress, "progress line on stderr");
   app.add_option("--threads", threads, "CPU threads for the planner (0: all cores)")
       ->check(sage::ThreadCount());
@@ -289,6 +305,18 @@ int main(int argc, char** argv) {
     if (physics_hz <= 0 || control_hz <= 0 || std::fmod(physics_hz, control_hz) > 1e-9) {
       throw sage::HarnessError("--physics-hz must be a positive multiple of --control-hz");
     }
+    if (!(std::isfinite(monitor.horizon) && monitor.horizon >= monitor.step &&
+          monitor.horizon <= 10.0)) {
+      throw sage::HarnessError("--monitor-horizon: must lie in [0.1, 10] s");
+    }
+    if (!(std::isfinite(monitor.margin) && monitor.margin >= 0.0 && monitor.margin <= 2.0)) {
+      throw sage::HarnessError("--monitor-margin: must lie in [0, 2] m");
+    }
+    if (!(monitor.creep_speed >= 0.0 && monitor.creep_speed <= 0.1)) {
+      throw sage::HarnessError("--monitor-creep: must lie in [0, 0.1] m/s");
+    }
+    monitor.predict_bodies = !monitor_static;
+    if (collision_monitor) config.collision_monitor = monitor;
     config.physics_dt = 1.0 / physics_hz;
     config.control_decimation = static_cast<int>(std::lround(physics_hz / control_hz));
     config.duration = duration;

@@ -98,6 +98,8 @@ Json EpisodeJson(const EpisodeResult& r) {
     v["mean_acceleration"].push_back(m.mean_acceleration);
     v["rms_jerk"].push_back(m.rms_jerk);
     v["stalled_time"].push_back(m.stalled_time);
+    v["monitor_slowed_time"].push_back(m.monitor_slowed_time);
+    v["monitor_wall_time"].push_back(m.monitor_wall_time);
     v["speed_violation_rate"].push_back(m.speed_violation_rate);
     v["lateral_violation_rate"].push_back(m.lateral_violation_rate);
     v["yaw_rate_violation_rate"].push_back(m.yaw_rate_violation_rate);
@@ -168,6 +170,28 @@ std::vector<int> ToInts(const std::vector<int64_t>& values) {
   return std::vector<int>(values.begin(), values.end());
 }
 
+CollisionMonitorConfig ReadCollisionMonitor(const Json& json, const std::string& source,
+                                            const std::string& path) {
+  JsonFields f(json, source, path);
+  CollisionMonitorConfig monitor;
+  f.Double("horizon", monitor.horizon, 0.1, 10.0);
+  f.Double("step", monitor.step, 0.01, 1.0);
+  f.Double("margin", monitor.margin, 0.0, 2.0);
+  f.Bool("predict_bodies", monitor.predict_bodies);
+  f.Double("creep_speed", monitor.creep_speed, 0.0, 0.1);
+  f.RejectUnknown();
+  if (monitor.step > monitor.horizon) f.Fail("step", "must not exceed the horizon");
+  return monitor;
+}
+
+Json CollisionMonitorJson(const CollisionMonitorConfig& monitor) {
+  return {{"horizon", monitor.horizon},
+          {"step", monitor.step},
+          {"margin", monitor.margin},
+          {"predict_bodies", monitor.predict_bodies},
+          {"creep_speed", monitor.creep_speed}};
+}
+
 CrowdBehaviourMix ReadCrowd(const Json& json, const std::string& source, const std::string& path) {
   JsonFields f(json, source, path);
   CrowdBehaviourMix mix;
@@ -220,6 +244,9 @@ EmbodiedSuiteConfig ReadSuite(const Json& root, const std::string& source) {
     c.crowd = ReadCrowd(crowd, source, "crowd");
   }
   f.Double("deadline", c.deadline, 1e-3, 60.0);
+  if (const Json& monitor = f.Object("collision_monitor"); !monitor.is_null()) {
+    c.collision_monitor = ReadCollisionMonitor(monitor, source, "collision_monitor");
+  }
   if (const Json& sage = f.Object("sage"); !sage.is_null()) {
     JsonFields s(sage, source, "sage");
     s.Int("samples", c.samples, 1, 256);
@@ -300,6 +327,7 @@ std::vector<TableCell> EmbodiedCells(const EmbodiedSuiteConfig& config,
           cell.n_robots = n;
           cell.seed = seed;
           cell.deadline = config.deadline;
+          cell.collision_monitor = config.collision_monitor;
           if (set == "sdd") {
             cell.duration = config.sdd_duration;
             cell.sdd_file = config.sdd_files[seed % config.sdd_files.size()];
@@ -341,6 +369,9 @@ Json EmbodiedCellJson(const EmbodiedCell& cell) {
   j["seed"] = cell.seed;
   j["deadline"] = cell.deadline;
   j["duration"] = cell.duration;
+  // Only when set, so that cells of suites without it keep their configs (and keys' results).
+  if (cell.collision_monitor)
+    j["collision_monitor"] = CollisionMonitorJson(*cell.collision_monitor);
   if (cell.scene_set == "sdd") {
     j["sdd_file"] = cell.sdd_file;
     j["max_entities"] = cell.max_entities;
@@ -380,6 +411,9 @@ EmbodiedCell EmbodiedCellFromJson(const Json& json, const std::string& source) {
     f.Int("seed", cell.seed, 0, 1 << 30, true);
     f.Double("deadline", cell.deadline, 1e-3, 60.0, true);
     f.Double("duration", cell.duration, 0.4, 600.0, true);
+    if (const Json& monitor = f.Object("collision_monitor"); !monitor.is_null()) {
+      cell.collision_monitor = ReadCollisionMonitor(monitor, source, "collision_monitor");
+    }
     const bool sdd = cell.scene_set == "sdd";
     if (sdd) {
       f.String("sdd_file", cell.sdd_file, true);
@@ -517,6 +551,7 @@ Json RunEmbodiedCell(const TableCell& cell, const EmbodiedRunContext& context) {
   config.entity_mode =
       c.scene_set == "sdd" ? EntityMotionMode::kReplay : EntityMotionMode::kSocialForce;
   config.deadline = c.deadline;
+  config.collision_monitor = c.collision_monitor;
   config.log_entities = false;
   config.provenance["cell"] = cell.key;
   if (!context.checkpoint.empty() && IsSagePlanner(c.planner)) {

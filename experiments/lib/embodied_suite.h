@@ -6,11 +6,13 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "common/input_error.h"
+#include "controllers/collision_monitor.h"
 #include "experiments/lib/shard_runner.h"
 #include "harness/episode.h"
 #include "sage_core/planner.h"
@@ -66,6 +68,8 @@ struct EmbodiedSuiteConfig {
   double stall_progress_weight = 0.0;  // SagePlannerConfig::stall_progress_weight
   bool passage_give_way = false;       // SagePlannerConfig::passage_give_way
   double deadline = kStepDt;           // wall seconds before a plan counts as a miss
+  // Every planner's robots behind the collision monitor (EpisodeConfig::collision_monitor).
+  std::optional<CollisionMonitorConfig> collision_monitor;
 };
 
 // Throws EmbodiedConfigError. Unknown keys are refused (a typo must not silently mean default).
@@ -109,6 +113,7 @@ struct EmbodiedCell {
   std::string arrival = "model";       // written only when "through", for the same reason
   double stall_progress_weight = 0.0;  // written only when > 0, for the same reason
   bool passage_give_way = false;       // written only when true, for the same reason
+  std::optional<CollisionMonitorConfig> collision_monitor;  // written only when set
   std::string checkpoint_sha256;
 };
 

@@ -243,6 +243,40 @@ TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
             0u);
 }
 
+TEST(EmbodiedSuiteTest, CollisionMonitorReachesEveryPlannersCellsOnlyWhenAsked) {
+  const std::string ok = kSageAndSocialForceSuite;
+  const std::vector<TableCell> plain =
+      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  EXPECT_FALSE(plain[0].config.contains("collision_monitor"));  // the suites before it keep keys
+  EXPECT_FALSE(plain[1].config.contains("collision_monitor"));
+  const std::vector<TableCell> on = EmbodiedCells(
+      ParseEmbodiedSuiteConfig(
+          ok +
+              R"(, "collision_monitor": {"horizon": 0.5, "margin": 0.02, "predict_bodies": false}})",
+          "suite.json"),
+      "abc");
+  ASSERT_EQ(on.size(), 2u);
+  for (const TableCell& cell : on) {  // SAGE and Social Force alike
+    const EmbodiedCell read = EmbodiedCellFromJson(cell.config, "cell");
+    ASSERT_TRUE(read.collision_monitor.has_value()) << cell.key;
+    EXPECT_DOUBLE_EQ(read.collision_monitor->horizon, 0.5);
+    EXPECT_DOUBLE_EQ(read.collision_monitor->step, 0.1);  // the default, written out
+    EXPECT_DOUBLE_EQ(read.collision_monitor->margin, 0.02);
+    EXPECT_FALSE(read.collision_monitor->predict_bodies);
+  }
+  EXPECT_NE(on[0].config, plain[0].config);  // so its results are not taken for the plain ones
+  EXPECT_EQ(ConfigError(ok + R"(, "collision_monitor": {"margin": -1}})"),
+            "suite.json: collision_monitor.margin: -1 is outside [0, 2]");
+  EXPECT_EQ(ConfigError(ok + R"(, "collision_monitor": {"horizon": 0.1, "step": 0.2}})"),
+            "suite.json: collision_monitor.step: must not exceed the horizon");
+  EXPECT_EQ(ConfigError(ok + R"(, "collision_monitor": {"horizon": "long"}})")
+                .rfind("suite.json: collision_monitor.horizon: ", 0),
+            0u);
+  EXPECT_EQ(ConfigError(ok + R"(, "collision_monitor": {"radius": 1}})")
+                .rfind("suite.json: collision_monitor", 0),
+            0u);
+}
+
 TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"precision": "fp8"}})"),

@@ -105,6 +105,10 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       {"--selection fastest", "--selection"},
       {"--precision fp8", "--precision"},
       {"--sampler euler", "--sampler"},
+      {"--collision-monitor --monitor-horizon nan", "--monitor-horizon"},
+      {"--collision-monitor --monitor-horizon 0.05", "--monitor-horizon"},
+      {"--collision-monitor --monitor-margin -0.1", "--monitor-margin"},
+      {"--collision-monitor --monitor-creep 0.5", "--monitor-creep"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& [args, field] = cases[i];
@@ -119,6 +123,21 @@ TEST(CliTest, BadOptionValuesGiveOneLineErrors) {
       "--scenario " + path + " --planner orca --end-on-collision --out " + dir + "/end", dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(ReadFile(dir + "/end/summary.json"))["config"]["end_on_collision"], true);
+  // So is the collision monitor, with its settings recorded.
+  const RunResult m = RunCli("--scenario " + path +
+                                 " --planner orca --collision-monitor --monitor-horizon 0.5 "
+                                 "--monitor-static --monitor-creep 0.08 --out " +
+                                 dir + "/monitor",
+                             dir);
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  const json monitor =
+      json::parse(ReadFile(dir + "/monitor/summary.json"))["config"]["collision_monitor"];
+  EXPECT_DOUBLE_EQ(monitor["horizon"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(monitor["margin"].get<double>(), 0.02);  // the default
+  EXPECT_FALSE(monitor["predict_bodies"].get<bool>());
+  EXPECT_DOUBLE_EQ(monitor["creep_speed"].get<double>(), 0.08);
+  EXPECT_TRUE(
+      json::parse(ReadFile(dir + "/end/summary.json"))["config"]["collision_monitor"].is_null());
 }
 
 TEST(CliTest, InputsThatAreNotRegularFilesGiveOneLineErrorsAtOnce) {

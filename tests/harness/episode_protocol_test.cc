@@ -129,6 +129,65 @@ TEST(EpisodeProtocolTest, RobotDrivenIntoAWallIsAtFault) {
   }
 }
 
+// The collision monitor between the tracker and the wheels: the same robot driven at the wall
+// stops short of it, slowed for the last stretch, and never touches it.
+TEST(EpisodeProtocolTest, CollisionMonitorStopsARobotDrivenAtAWallShortOfIt) {
+  Scenario scenario = OpenScenario();
+  scenario.robots[0].start = {7.0, 0.0};
+  scenario.robots[0].goal = {0.0, 5.0};
+  scenario.duration = 8.0;
+  FixedVelocityPlanner planner(Eigen::Vector2d(0.8, 0.0));
+  EpisodeConfig config;
+  config.collision_monitor = CollisionMonitorConfig{};  // 0.5 s, 0.02 m
+  const EpisodeResult r = RunEpisode(scenario, planner, config, TempDir("out"));
+  ASSERT_FALSE(r.failed) << r.failure;
+  const RobotMetrics& m = r.robots[0];
+  EXPECT_EQ(m.contacts_wall, 0);
+  EXPECT_EQ(m.at_fault(), 0);
+  // Its front face (0.3 m ahead, 0.09 m inside the circumscribed circle the clearance is measured
+  // with) ends near the 0.02 m margin; it slows once the wall is nearer than half a second of
+  // its speed, and then ever more as it closes in: most of the 8 s.
+  const double face_gap = m.min_wall_clearance + (0.5 * std::hypot(0.6, 0.5) - 0.3);
+  EXPECT_GT(face_gap, 0.0);
+  EXPECT_LT(face_gap, 0.12);
+  EXPECT_GT(m.monitor_slowed_time, 2.0);
+  EXPECT_DOUBLE_EQ(m.monitor_wall_time, m.monitor_slowed_time);
+  const auto summary = nlohmann::json::parse(ReadFile(r.out_dir + "/summary.json"));
+  EXPECT_DOUBLE_EQ(summary["config"]["collision_monitor"]["margin"].get<double>(), 0.02);
+}
+
+// A robot driven at 1 m/s along its route, blind to a pedestrian who crosses it (replayed: she
+// does not react), runs into her; behind the collision monitor it gives way and reaches its goal
+// without an at-fault contact, at its defaults (edging on at 0.08 m/s) and without the creep speed
+// (held to a standstill).
+TEST(EpisodeProtocolTest, CollisionMonitorLetsABlindRobotPassACrossingPedestrian) {
+  Scenario scenario = OpenScenario();
+  scenario.entities.push_back(testing::CrossingPedestrian());
+  FixedVelocityPlanner planner(Eigen::Vector2d(1.0, 0.0));
+  CollisionMonitorConfig standstill;
+  standstill.creep_speed = 0.0;
+  for (const int monitor : {0, 1, 2}) {
+    SCOPED_TRACE(monitor == 0 ? "no monitor" : monitor == 1 ? "defaults" : "no creep");
+    EpisodeConfig config;
+    if (monitor == 1) config.collision_monitor = CollisionMonitorConfig{};
+    if (monitor == 2) config.collision_monitor = standstill;
+    const EpisodeResult r = RunEpisode(scenario, planner, config, TempDir(std::to_string(monitor)));
+    ASSERT_FALSE(r.failed) << r.failure;
+    const RobotMetrics& m = r.robots[0];
+    if (monitor > 0) {
+      EXPECT_EQ(m.at_fault(), 0);
+      EXPECT_EQ(m.outcome, EpisodeOutcome::kSuccess);
+      EXPECT_GT(m.monitor_slowed_time, 0.0);
+      // She may walk on into where it stands: such contacts are hers.
+      EXPECT_EQ(m.at_fault_entity, 0);
+    } else {
+      EXPECT_GE(m.at_fault_entity, 1);
+      EXPECT_EQ(m.outcome, EpisodeOutcome::kCollision);
+      EXPECT_EQ(m.monitor_slowed_time, 0.0);
+    }
+  }
+}
+
 // The time limit follows the route, not the straight line: in the doorway layout the route bends
 // through the door, and a robot that never moves is done at max(T_min, 3 L / v), timed out and
 // stuck.
