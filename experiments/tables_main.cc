@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"spec", "ddim"}));
   app.add_option("--precision", overrides.precision, "SAGE denoiser projections: float32 or bf16")
       ->check(CLI::IsMember({"float32", "bf16"}));
+  app.add_flag("--guidance-autograd", overrides.guidance_autograd,
+               "SAGE: the guidance gradient through autograd instead of by hand (a check: equal "
+               "within rounding)");
   app.add_option("--checkpoint", checkpoint_overrides, "KEY=PATH: replace a table checkpoint");
   app.add_option("--threads", threads, "CPU threads for LibTorch and OpenBLAS (0: all cores)")
       ->check(sage::ThreadCount());

@@ -127,6 +127,7 @@ json ResolvePlanner(json planner, const json& data, const TableSpec& spec,
   if (!overrides.precision.empty() && overrides.precision != "float32") {
     planner["precision"] = overrides.precision;
   }
+  if (overrides.guidance_autograd) planner["guidance_autograd"] = true;
   // Validate every SAGE option now rather than in the middle of a run.
   json sage_options = planner;
   sage_options.erase("name");

@@ -60,6 +60,7 @@ struct TableOverrides {
   int stride = 0;                                  // > 0: SAGE reverse stride
   std::string sampler;                             // non-empty: SAGE reverse update
   std::string precision;                           // non-empty: SAGE GEMM precision
+  bool guidance_autograd = false;                  // the guidance gradient through autograd
   std::map<std::string, std::string> checkpoints;  // replaces the table's entries
   std::string every_checkpoint;                    // non-empty: this file for every key
 };

@@ -299,6 +299,7 @@ nlohmann::json ToJson(const SagePlannerConfig& c) {
   if (c.arrival != "model") j["arrival"] = c.arrival;
   if (c.stall_progress_weight > 0.0) j["stall_progress_weight"] = c.stall_progress_weight;
   if (c.passage_give_way) j["passage_give_way"] = true;
+  if (c.guidance.autograd) j["guidance_autograd"] = true;
   return j;
 }
 
@@ -332,6 +333,7 @@ SagePlannerConfig SagePlannerConfigFromJson(const nlohmann::json& json, const st
   f.Double("progress_weight", c.progress_weight, 0.0, 1e6);
   f.Double("stall_progress_weight", c.stall_progress_weight, 0.0, 1e6);
   f.Bool("passage_give_way", c.passage_give_way);
+  f.Bool("guidance_autograd", c.guidance.autograd);
   f.Double("safety_margin", c.safety_margin, -10.0, 10.0);
   if (const std::string problem = SelectionRuleProblem(c.selection); !problem.empty()) {
     f.Fail("selection", problem);

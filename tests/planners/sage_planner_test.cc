@@ -129,6 +129,12 @@ TEST(SagePlannerTest, ConfigReadsEverySwitchAndRejectsUnknownFields) {
   EXPECT_TRUE(SagePlannerConfig().guidance.weights.use_obs);  // on by default
   EXPECT_FALSE(SagePlannerConfigFromJson(ToJson(c), "x").guidance.weights.use_obs);
   EXPECT_EQ(SagePlannerConfigFromJson(ToJson(c), "x").guidance.weights.w_goal, 0.5);
+  // The guidance gradient by hand is the default and leaves the records' keys as they were.
+  EXPECT_FALSE(c.guidance.autograd);
+  EXPECT_FALSE(ToJson(c).contains("guidance_autograd"));
+  SagePlannerConfig autograd = c;
+  autograd.guidance.autograd = true;
+  EXPECT_TRUE(SagePlannerConfigFromJson(ToJson(autograd), "x").guidance.autograd);
   try {
     SagePlannerConfigFromJson({{"weights", {{"w_gaol", 1.0}}}}, "planner.json");
     FAIL();
