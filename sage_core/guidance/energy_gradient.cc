@@ -9,24 +9,18 @@
 namespace sage {
 namespace {
 
-// A contiguous double CPU copy of t, read through a flat index.
-struct Array {
-  explicit Array(const torch::Tensor& t)
-      : tensor(t.detach().to(torch::kCPU, torch::kDouble).contiguous()),
-        data(tensor.data_ptr<double>()) {}
+// A contiguous CPU copy of t as T (double or bool), read through a flat index.
+template <typename T>
+struct CpuArray {
+  explicit CpuArray(const torch::Tensor& t)
+      : tensor(t.detach().to(torch::kCPU, torch::CppTypeToScalarType<T>::value).contiguous()),
+        data(tensor.data_ptr<T>()) {}
   torch::Tensor tensor;
-  const double* data;
-  double operator[](int64_t i) const { return data[i]; }
+  const T* data;
+  T operator[](int64_t i) const { return data[i]; }
 };
-
-struct BoolArray {
-  explicit BoolArray(const torch::Tensor& t)
-      : tensor(t.detach().to(torch::kCPU, torch::kBool).contiguous()),
-        data(tensor.data_ptr<bool>()) {}
-  torch::Tensor tensor;
-  const bool* data;
-  bool operator[](int64_t i) const { return data[i]; }
-};
+using Array = CpuArray<double>;
+using BoolArray = CpuArray<bool>;
 
 double Relu(double x) { return x > 0.0 ? x : 0.0; }
 // d|x|/dx as autograd takes it: sign(x), 0 at 0.

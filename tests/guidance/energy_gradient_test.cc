@@ -78,23 +78,12 @@ torch::Tensor AutogradGradient(const RandomScene& s, const EnergyWeights& w,
   return g.defined() ? g : torch::zeros_like(rv);
 }
 
-EnergyWeights Only(int term) {
-  EnergyWeights w;
-  w.use_col = term == 0;
-  w.use_r2r = term == 0;
-  w.use_soc = term == 1;
-  w.use_kin = term == 2;
-  w.use_goal = term == 3;
-  w.use_obs = term == 4;
-  return w;
-}
-
 TEST(EnergyGradientTest, EqualsComputeEnergyAndItsAutogradGradientTermByTerm) {
   for (uint32_t seed : {1u, 2u, 3u}) {
     const RandomScene s = MakeRandomScene(seed);
     for (int term = 0; term <= 5; ++term) {  // 5: every term at its weight
       SCOPED_TRACE("seed " + std::to_string(seed) + " term " + std::to_string(term));
-      const EnergyWeights w = term < 5 ? Only(term) : EnergyWeights{};
+      const EnergyWeights w = term < 5 ? OnlyTerm(term) : EnergyWeights{};
       const EnergyGradient hand = ComputeEnergyGradient(s.context, s.robot_vel, s.entity_vel, w);
       const torch::Tensor energy = ComputeEnergy(s.context, s.robot_vel, s.entity_vel, w).total;
       const torch::Tensor grad = AutogradGradient(s, w, torch::kFloat64);
