@@ -51,6 +51,11 @@ separate_arguments(sage_openmp_flags UNIX_COMMAND "${OpenMP_CXX_FLAGS}")
 set_source_files_properties(model/token_kernels.cc PROPERTIES
   COMPILE_OPTIONS "${sage_openmp_flags};-fno-trapping-math;-fno-signed-zeros;-fassociative-math;-Wno-psabi"
   SKIP_PRECOMPILE_HEADERS ON)
+# The hand-written guidance gradient splits its rows with at::parallel_for likewise (OpenMP, no
+# reordering of its sums: it matches autograd's rounding).
+set_source_files_properties(guidance/energy_gradient.cc PROPERTIES
+  COMPILE_OPTIONS "${sage_openmp_flags}" SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(sage_core_guidance PRIVATE ${OpenMP_CXX_LIBRARIES})
 # Every planner (Constant Velocity, Social Force, ORCA, SAGE) and the registry that builds them.
 sage_torch_component(planners sage_core_sim sage_core_model)
 
