@@ -148,7 +148,8 @@ CollisionMonitorResult CollisionMonitor::Check(const Pose2& pose,
 CollisionMonitorResult CollisionMonitor::Limit(const Pose2& pose,
                                                const Eigen::Vector2d& robot_half_extents, double v,
                                                double omega,
-                                               const std::vector<MonitoredBody>& bodies) const {
+                                               const std::vector<MonitoredBody>& bodies,
+                                               int self) const {
   if (v == 0.0 && omega == 0.0) return {};
   // Only bodies that the robot and they can bring within the margin over the horizon (turning,
   // its outline stays within its bounding circle).
@@ -156,6 +157,7 @@ CollisionMonitorResult CollisionMonitor::Limit(const Pose2& pose,
       std::abs(v) * config_.horizon + robot_half_extents.norm() + config_.margin;
   std::vector<int> near;
   for (size_t i = 0; i < bodies.size(); ++i) {
+    if (static_cast<int>(i) == self) continue;
     const MonitoredBody& b = bodies[i];
     const double body_reach = config_.predict_bodies ? b.velocity.norm() * config_.horizon : 0.0;
     const double reach = robot_reach + body_reach + BoundingRadius(b);

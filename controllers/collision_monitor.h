@@ -75,9 +75,10 @@ class CollisionMonitor {
   CollisionMonitor(const CollisionMonitorConfig& config, const Layout& layout);
 
   // robot_half_extents: the robot's outline, a box about its pose (length, width halved).
+  // bodies[self], when self >= 0, is the robot itself and is passed over.
   CollisionMonitorResult Limit(const Pose2& pose, const Eigen::Vector2d& robot_half_extents,
-                               double v, double omega,
-                               const std::vector<MonitoredBody>& bodies) const;
+                               double v, double omega, const std::vector<MonitoredBody>& bodies,
+                               int self = -1) const;
 
   const CollisionMonitorConfig& config() const { return config_; }
 

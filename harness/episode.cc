@@ -323,14 +323,10 @@ void EpisodeRunner::CollectMonitoredBodies() {
 }
 
 void EpisodeRunner::MonitorCommand(int robot, double t, TrackerCommand& command) {
-  // The robot's own circle is not an obstacle to it: it stands in the list after the entities.
-  const size_t self = entities_->states().size() + static_cast<size_t>(robot);
-  const MonitoredBody own = monitored_[self];
-  monitored_[self].position = Eigen::Vector2d::Constant(1e9);
-  monitored_[self].velocity.setZero();
+  // The robot stands in the list after the entities; it is no obstacle to itself.
+  const int self = static_cast<int>(entities_->states().size()) + robot;
   const CollisionMonitorResult limit = collision_monitor_->Limit(
-      tick_.robots[robot].pose, RobotHalfExtents(), command.v, command.omega, monitored_);
-  monitored_[self] = own;
+      tick_.robots[robot].pose, RobotHalfExtents(), command.v, command.omega, monitored_, self);
   if (limit.scale >= 1.0 && limit.omega_scale >= 1.0) return;
   command.v *= limit.scale;
   command.omega *= limit.omega_scale;

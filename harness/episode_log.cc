@@ -31,36 +31,31 @@ ordered_json ConfigJson(const EpisodeConfig& c, double duration, const Scenario&
   const auto optional_number = [](const std::optional<double>& v) {
     return v ? ordered_json(*v) : ordered_json(nullptr);
   };
-  return {
-      {"physics_hz", 1.0 / c.physics_dt},
-      {"control_hz", 1.0 / (c.physics_dt * c.control_decimation)},
-      {"replan_period", c.replan_period},
-      {"duration", duration},
-      {"entity_mode", std::string(EntityMotionModeName(c.entity_mode))},
-      {"open_loop", c.open_loop},
-      {"stop_when_done", c.stop_when_done},
-      {"end_on_collision", c.end_on_collision},
-      {"collision_monitor",
-       c.collision_monitor ? ordered_json{{"horizon", c.collision_monitor->horizon},
-                                          {"step", c.collision_monitor->step},
-                                          {"margin", c.collision_monitor->margin},
-                                          {"predict_bodies", c.collision_monitor->predict_bodies},
-                                          {"creep_speed", c.collision_monitor->creep_speed}}
-                           : ordered_json(nullptr)},
-      {"time_limit",
-       {{"factor", scenario.time_limit.factor},
-        {"min_seconds", scenario.time_limit.min_seconds},
-        {"cruise_speed", kRouteCruiseSpeed}}},
-      {"deadline_s", c.deadline},
-      {"tracker",
-       {{"k_x", c.gains.k_x},
-        {"k_y", c.gains.k_y},
-        {"k_theta", c.gains.k_theta},
-        {"v_max", limits.v_max},
-        {"omega_max", limits.omega_max},
-        {"linear_acceleration_max", optional_number(limits.linear_acceleration_max)},
-        {"angular_acceleration_max", optional_number(limits.angular_acceleration_max)}}},
-      {"provenance", provenance}};
+  return {{"physics_hz", 1.0 / c.physics_dt},
+          {"control_hz", 1.0 / (c.physics_dt * c.control_decimation)},
+          {"replan_period", c.replan_period},
+          {"duration", duration},
+          {"entity_mode", std::string(EntityMotionModeName(c.entity_mode))},
+          {"open_loop", c.open_loop},
+          {"stop_when_done", c.stop_when_done},
+          {"end_on_collision", c.end_on_collision},
+          {"collision_monitor", c.collision_monitor
+                                    ? ordered_json(CollisionMonitorJson(*c.collision_monitor))
+                                    : ordered_json(nullptr)},
+          {"time_limit",
+           {{"factor", scenario.time_limit.factor},
+            {"min_seconds", scenario.time_limit.min_seconds},
+            {"cruise_speed", kRouteCruiseSpeed}}},
+          {"deadline_s", c.deadline},
+          {"tracker",
+           {{"k_x", c.gains.k_x},
+            {"k_y", c.gains.k_y},
+            {"k_theta", c.gains.k_theta},
+            {"v_max", limits.v_max},
+            {"omega_max", limits.omega_max},
+            {"linear_acceleration_max", optional_number(limits.linear_acceleration_max)},
+            {"angular_acceleration_max", optional_number(limits.angular_acceleration_max)}}},
+          {"provenance", provenance}};
 }
 
 // The columns of a robot's log.jsonl array and of robots.csv (after t and robot).
@@ -70,6 +65,14 @@ constexpr std::array<const char*, 16> kRobotFields = {
     "err_along", "err_cross", "goal_distance", "reached"};
 
 }  // namespace
+
+nlohmann::json CollisionMonitorJson(const CollisionMonitorConfig& monitor) {
+  return {{"horizon", monitor.horizon},
+          {"step", monitor.step},
+          {"margin", monitor.margin},
+          {"predict_bodies", monitor.predict_bodies},
+          {"creep_speed", monitor.creep_speed}};
+}
 
 EpisodeLog::EpisodeLog(const std::string& out_dir, bool log_entities)
     : out_dir_(out_dir),

@@ -3,13 +3,18 @@
 // spreadsheets and pandas), all flushed per record, and summary.json.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "controllers/collision_monitor.h"
 #include "harness/episode.h"
 #include "harness/jsonl_writer.h"
 #include "harness/mujoco_messages.h"
 
 namespace sage {
+
+// The collision monitor's settings as the log header records them (the suite's cells, too).
+nlohmann::json CollisionMonitorJson(const CollisionMonitorConfig& monitor);
 
 class EpisodeLog {
  public:

@@ -15,6 +15,7 @@
 #include "common/json_document.h"
 #include "common/json_reader.h"
 #include "common/split_mix64.h"
+#include "harness/episode_log.h"
 #include "harness/robot_metrics_json.h"
 #include "sage_core/data/sdd_box_sizes.h"
 #include "sage_core/data/sdd_reader.h"
@@ -182,14 +183,6 @@ CollisionMonitorConfig ReadCollisionMonitor(const Json& json, const std::string&
   f.RejectUnknown();
   if (monitor.step > monitor.horizon) f.Fail("step", "must not exceed the horizon");
   return monitor;
-}
-
-Json CollisionMonitorJson(const CollisionMonitorConfig& monitor) {
-  return {{"horizon", monitor.horizon},
-          {"step", monitor.step},
-          {"margin", monitor.margin},
-          {"predict_bodies", monitor.predict_bodies},
-          {"creep_speed", monitor.creep_speed}};
 }
 
 CrowdBehaviourMix ReadCrowd(const Json& json, const std::string& source, const std::string& path) {

@@ -137,6 +137,8 @@ TEST(CollisionMonitorTest, HeldBodiesAndACreepSpeedAreOptions) {
   MonitoredBody teammate = close[0];
   teammate.yields = false;
   EXPECT_EQ(creeping.Limit(pose, kRobot, 1.0, 0.0, {teammate}).scale, 0.0);
+  // The robot itself, in the list, is passed over.
+  EXPECT_EQ(creeping.Limit(pose, kRobot, 1.0, 0.0, {teammate}, /*self=*/0).scale, 1.0);
 }
 
 TEST(CollisionMonitorTest, LetsARobotInContactBackOutAndAlongAWallButNotIntoIt) {

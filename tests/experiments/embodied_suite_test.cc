@@ -151,6 +151,12 @@ constexpr char kSageAndSocialForceSuite[] =
     R"({"schema": "sage-embodied/1", "name": "t", "planners": ["sage", "social_force"],
         "scene_sets": ["controlled"], "robots": [1], "seeds": [3])";
 
+// The cells of kSageAndSocialForceSuite with `rest` (further keys and the closing brace).
+std::vector<TableCell> SuiteCells(const std::string& rest) {
+  return EmbodiedCells(
+      ParseEmbodiedSuiteConfig(std::string(kSageAndSocialForceSuite) + rest, "suite.json"), "abc");
+}
+
 TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"selection": "nearest"}})"),
@@ -160,13 +166,10 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
                 .rfind("suite.json: sage.consistency_weight: ", 0),
             0u);
   // The paper's rule leaves the cells as they were (their finished results stay valid).
-  const std::vector<TableCell> plain =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  const std::vector<TableCell> plain = SuiteCells("}");
   EXPECT_FALSE(plain[0].config.contains("selection"));
-  const std::vector<TableCell> kept = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(
-          ok + R"(, "sage": {"selection": "consistent", "consistency_weight": 2}})", "suite.json"),
-      "abc");
+  const std::vector<TableCell> kept =
+      SuiteCells(R"(, "sage": {"selection": "consistent", "consistency_weight": 2}})");
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_EQ(kept[0].config["selection"], "consistent");
   EXPECT_NE(kept[0].config.dump(), plain[0].config.dump());  // another key's result
@@ -175,10 +178,8 @@ TEST(EmbodiedSuiteTest, SageSelectionReachesTheCellsOnlyWhenNotThePapersRule) {
   EXPECT_EQ(typed.selection, "consistent");
   EXPECT_DOUBLE_EQ(typed.consistency_weight, 2.0);
   EXPECT_FALSE(kept[0].config.contains("safety_margin"));  // only the safe rule's
-  const std::vector<TableCell> safe = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"selection": "safe", "safety_margin": 0.2}})",
-                               "suite.json"),
-      "abc");
+  const std::vector<TableCell> safe =
+      SuiteCells(R"(, "sage": {"selection": "safe", "safety_margin": 0.2}})");
   EXPECT_DOUBLE_EQ(EmbodiedCellFromJson(safe[0].config, "cell").safety_margin, 0.2);
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"safety_margin": 20}})")
                 .rfind("suite.json: sage.safety_margin: ", 0),
@@ -189,11 +190,9 @@ TEST(EmbodiedSuiteTest, GoalFrameReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"frame": "ego"}})"),
             "suite.json: sage.frame: unknown frame 'ego' (known: world, goal)");
-  const std::vector<TableCell> plain =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  const std::vector<TableCell> plain = SuiteCells("}");
   EXPECT_FALSE(plain[0].config.contains("frame"));  // world-frame cells keep their keys
-  const std::vector<TableCell> goal = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"frame": "goal"}})", "suite.json"), "abc");
+  const std::vector<TableCell> goal = SuiteCells(R"(, "sage": {"frame": "goal"}})");
   ASSERT_EQ(goal.size(), 2u);
   EXPECT_EQ(goal[0].config["frame"], "goal");
   EXPECT_FALSE(goal[1].config.contains("frame"));  // Social Force samples nothing
@@ -213,11 +212,9 @@ TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"arrival": "stop"}})"),
             "suite.json: sage.arrival: unknown arrival 'stop' (known: model, through)");
-  const std::vector<TableCell> plain =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  const std::vector<TableCell> plain = SuiteCells("}");
   EXPECT_FALSE(plain[0].config.contains("arrival"));  // the model's arrival keeps the keys
-  const std::vector<TableCell> through = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"arrival": "through"}})", "suite.json"), "abc");
+  const std::vector<TableCell> through = SuiteCells(R"(, "sage": {"arrival": "through"}})");
   ASSERT_EQ(through.size(), 2u);
   EXPECT_EQ(through[0].config["arrival"], "through");
   EXPECT_FALSE(through[1].config.contains("arrival"));  // Social Force samples nothing
@@ -229,10 +226,7 @@ TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
   EXPECT_FALSE(plain[0].config.contains("stall_progress_weight"));
   EXPECT_FALSE(plain[0].config.contains("passage_give_way"));
   const std::vector<TableCell> both =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(
-                        ok + R"(, "sage": {"stall_progress_weight": 5, "passage_give_way": true}})",
-                        "suite.json"),
-                    "abc");
+      SuiteCells(R"(, "sage": {"stall_progress_weight": 5, "passage_give_way": true}})");
   EXPECT_EQ(both[0].config["stall_progress_weight"], 5.0);
   EXPECT_EQ(both[0].config["passage_give_way"], true);
   const EmbodiedCell cell = EmbodiedCellFromJson(both[0].config, "cell");
@@ -245,16 +239,11 @@ TEST(EmbodiedSuiteTest, ArrivalThroughReachesTheSageCellsOnlyWhenAsked) {
 
 TEST(EmbodiedSuiteTest, CollisionMonitorReachesEveryPlannersCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
-  const std::vector<TableCell> plain =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  const std::vector<TableCell> plain = SuiteCells("}");
   EXPECT_FALSE(plain[0].config.contains("collision_monitor"));  // the suites before it keep keys
   EXPECT_FALSE(plain[1].config.contains("collision_monitor"));
-  const std::vector<TableCell> on = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(
-          ok +
-              R"(, "collision_monitor": {"horizon": 0.5, "margin": 0.02, "predict_bodies": false}})",
-          "suite.json"),
-      "abc");
+  const std::vector<TableCell> on = SuiteCells(
+      R"(, "collision_monitor": {"horizon": 0.5, "margin": 0.02, "predict_bodies": false}})");
   ASSERT_EQ(on.size(), 2u);
   for (const TableCell& cell : on) {  // SAGE and Social Force alike
     const EmbodiedCell read = EmbodiedCellFromJson(cell.config, "cell");
@@ -281,11 +270,9 @@ TEST(EmbodiedSuiteTest, Bf16PrecisionReachesTheSageCellsOnlyWhenAsked) {
   const std::string ok = kSageAndSocialForceSuite;
   EXPECT_EQ(ConfigError(ok + R"(, "sage": {"precision": "fp8"}})"),
             "suite.json: sage.precision: unknown precision 'fp8' (known: float32, bf16)");
-  const std::vector<TableCell> plain =
-      EmbodiedCells(ParseEmbodiedSuiteConfig(ok + "}", "suite.json"), "abc");
+  const std::vector<TableCell> plain = SuiteCells("}");
   EXPECT_FALSE(plain[0].config.contains("precision"));  // float32 cells keep their keys
-  const std::vector<TableCell> bf16 = EmbodiedCells(
-      ParseEmbodiedSuiteConfig(ok + R"(, "sage": {"precision": "bf16"}})", "suite.json"), "abc");
+  const std::vector<TableCell> bf16 = SuiteCells(R"(, "sage": {"precision": "bf16"}})");
   EXPECT_EQ(bf16[0].config["precision"], "bf16");
   EXPECT_FALSE(bf16[1].config.contains("precision"));  // Social Force
   EXPECT_EQ(EmbodiedCellFromJson(bf16[0].config, "cell").precision, "bf16");

@@ -24,6 +24,16 @@ namespace {
 
 using testing::SmallConfig;
 
+// The error reading `json` as a planner config from "planner.json"; "" when it reads.
+std::string PlannerJsonError(const nlohmann::json& json) {
+  try {
+    SagePlannerConfigFromJson(json, "planner.json");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 SagePlanner SmallPlanner(SagePlannerConfig config) {
   torch::manual_seed(41);
   return SagePlanner(std::move(config), SageModel(SmallConfig()));
@@ -135,14 +145,9 @@ TEST(SagePlannerTest, ConfigReadsEverySwitchAndRejectsUnknownFields) {
   SagePlannerConfig autograd = c;
   autograd.guidance.autograd = true;
   EXPECT_TRUE(SagePlannerConfigFromJson(ToJson(autograd), "x").guidance.autograd);
-  try {
-    SagePlannerConfigFromJson({{"weights", {{"w_gaol", 1.0}}}}, "planner.json");
-    FAIL();
-  } catch (const std::exception& e) {
-    EXPECT_EQ(
-        std::string(e.what()).rfind("planner.json: weights.w_gaol: unknown key (allowed: ", 0), 0u)
-        << e.what();
-  }
+  const std::string unknown = PlannerJsonError({{"weights", {{"w_gaol", 1.0}}}});
+  EXPECT_EQ(unknown.rfind("planner.json: weights.w_gaol: unknown key (allowed: ", 0), 0u)
+      << unknown;
 }
 
 // The observation turned by `angle` about the world origin: everything a planner reads.
@@ -234,13 +239,8 @@ TEST(SagePlannerTest, FrameIsReadRecordedAndCheckedWhenThePlannerIsMade) {
   EXPECT_EQ(c.frame, "goal");
   EXPECT_EQ(ToJson(c).at("frame"), "goal");
   EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("frame"));  // old records keep their keys
-  try {
-    SagePlannerConfigFromJson({{"frame", "robot"}}, "planner.json");
-    FAIL();
-  } catch (const std::exception& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "planner.json: frame: unknown frame 'robot' (known: world, goal)");
-  }
+  EXPECT_EQ(PlannerJsonError({{"frame", "robot"}}),
+            "planner.json: frame: unknown frame 'robot' (known: world, goal)");
   c.frame = "ego";
   try {
     SmallPlanner(c);
@@ -297,13 +297,8 @@ TEST(SagePlannerTest, ArrivalThroughConditionsTheModelOnTheHeldGoal) {
   EXPECT_NE(a.robot_samples, model.Plan(o, 9).robot_samples);
   EXPECT_EQ(ToJson(through.config()).at("arrival"), "through");
   EXPECT_FALSE(ToJson(SagePlannerConfig()).contains("arrival"));
-  try {
-    SagePlannerConfigFromJson({{"arrival", "stop"}}, "planner.json");
-    FAIL();
-  } catch (const std::exception& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "planner.json: arrival: unknown arrival 'stop' (known: model, through)");
-  }
+  EXPECT_EQ(PlannerJsonError({{"arrival", "stop"}}),
+            "planner.json: arrival: unknown arrival 'stop' (known: model, through)");
 }
 
 TEST(SagePlannerTest, ARobotWhoseGoalIsWhereItStandsIsPlannedStanding) {
@@ -482,14 +477,9 @@ TEST(SagePlannerTest, ConsistentSelectionKeepsToThePlanBeingExecuted) {
   EXPECT_EQ(SmallPlanner(config).Plan(o, 9).chosen_sample, paper.chosen_sample);
 
   // Bad settings are refused, in the config file and when the planner is made.
-  try {
-    SagePlannerConfigFromJson({{"selection", "nearest"}}, "planner.json");
-    FAIL();
-  } catch (const std::exception& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
-              "progress, safe, safe_progress)");
-  }
+  EXPECT_EQ(PlannerJsonError({{"selection", "nearest"}}),
+            "planner.json: selection: unknown rule 'nearest' (known: lowest_energy, consistent, "
+            "progress, safe, safe_progress)");
   EXPECT_THROW(SagePlannerConfigFromJson({{"consistency_weight", -1.0}}, "p"), std::exception);
   config.consistency_weight = std::nan("");
   EXPECT_THROW(SmallPlanner(config), ModelError);
@@ -741,13 +731,8 @@ TEST(SagePlannerTest, PrecisionAndSamplerAreReadRecordedAndBf16PlansNearFloat32)
   config.precision = GemmPrecision::kBfloat16;
   EXPECT_EQ(ToJson(config)["precision"], "bf16");
   EXPECT_EQ(SagePlannerConfigFromJson(ToJson(config), "x").precision, GemmPrecision::kBfloat16);
-  try {
-    SagePlannerConfigFromJson({{"precision", "fp8"}}, "planner.json");
-    FAIL();
-  } catch (const std::exception& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "planner.json: precision: unknown precision 'fp8' (known: float32, bf16)");
-  }
+  EXPECT_EQ(PlannerJsonError({{"precision", "fp8"}}),
+            "planner.json: precision: unknown precision 'fp8' (known: float32, bf16)");
   SagePlannerConfig ddim;
   ddim.sampler = ReverseUpdate::kDdim;
   EXPECT_EQ(ToJson(ddim)["sampler"], "ddim");
